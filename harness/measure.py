@@ -1,0 +1,104 @@
+"""What the runner puts between a problem and an optimizer plugin: counting, timing and checking.
+
+Every ``MOProblem`` handed to a plugin is wrapped in a :class:`CountingProblem`, and every ``Front`` it
+returns is checked by :func:`check_front`, so evaluation counts, optimizer time and plugin errors are
+measured in one place, the same way for every plugin and every benchmark problem.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from harness.api import Front, MOProblem
+
+
+class PluginError(RuntimeError):
+    """An optimizer plugin returned something that breaks the contract."""
+
+
+class CountingProblem(MOProblem):
+    """A view of ``problem`` that counts the rows it evaluates (one row = one evaluation)."""
+
+    def __init__(self, problem: MOProblem):
+        # the wrapped problem was validated when it was built; copy its fields instead of re-validating
+        self.inner = problem
+        self.n_var, self.n_obj, self.n_ieq = problem.n_var, problem.n_obj, problem.n_ieq
+        self.xl, self.xu = problem.xl, problem.xu
+        self.n_evals = 0
+
+    def evaluate(self, X):
+        X = np.asarray(X, dtype=float)
+        if X.ndim == 1:
+            X = X[None, :]
+        self.n_evals += len(X)
+        return self.inner.evaluate(X)
+
+    def __getattr__(self, name):
+        # problem-specific attributes (for example a reference front) stay reachable through the wrapper
+        return getattr(self.inner, name)
+
+
+def check_front(front, problem: MOProblem, plugin: str, atol: float = 1e-9) -> Front:
+    """Raise :class:`PluginError` naming ``plugin`` unless ``front`` is a valid answer to ``problem``."""
+    if not isinstance(front, Front):
+        raise PluginError(f"optimizer {plugin!r} returned {type(front).__name__}, expected harness.Front")
+    X, F, G = (np.asarray(a) for a in (front.X, front.F, front.G))
+    n = len(X)
+    expected = {"X": (n, problem.n_var), "F": (n, problem.n_obj), "G": (n, problem.n_ieq)}
+    for label, arr in zip("XFG", (X, F, G)):
+        if arr.shape != expected[label]:
+            raise PluginError(
+                f"optimizer {plugin!r} returned {label} of shape {arr.shape}, expected {expected[label]}"
+            )
+        if not np.all(np.isfinite(arr)):
+            raise PluginError(f"optimizer {plugin!r} returned non-finite values (NaN or inf) in {label}")
+    if n == 0:
+        raise PluginError(f"optimizer {plugin!r} returned an empty front")
+    outside = np.any((X < problem.xl - atol) | (X > problem.xu + atol), axis=1)
+    if outside.any():
+        raise PluginError(f"optimizer {plugin!r} returned {int(outside.sum())} of {n} points outside the bounds")
+    return front
+
+
+class MeasuredOptimizer:
+    """An optimizer plugin bound to its random stream, with per-call time and evaluation counts.
+
+    Benchmark problems call ``minimize(problem)``; the plugin sees ``minimize(counted_problem, rng)``.
+    """
+
+    def __init__(self, optimizer, rng: np.random.Generator, name: str | None = None):
+        self.optimizer = optimizer
+        self.rng = rng
+        self.name = name or type(optimizer).__name__
+        self.call_seconds: list[float] = []
+        self.call_evals: list[int] = []
+
+    def minimize(self, problem: MOProblem) -> Front:
+        counted = CountingProblem(problem)
+        start = time.perf_counter()
+        front = self.optimizer.minimize(counted, self.rng)
+        self.call_seconds.append(time.perf_counter() - start)
+        self.call_evals.append(counted.n_evals)
+        return check_front(front, problem, self.name)
+
+    @property
+    def n_calls(self) -> int:
+        return len(self.call_seconds)
+
+    @property
+    def n_evals(self) -> int:
+        return int(sum(self.call_evals))
+
+    def summary(self) -> dict[str, float]:
+        """Cost metrics every run reports: total evaluations, optimizer seconds, per-call median and p95 (ms)."""
+        seconds = np.asarray(self.call_seconds) if self.call_seconds else np.zeros(1)
+        return {
+            "n_evals": float(self.n_evals),
+            "n_optimizer_calls": float(self.n_calls),
+            "optimizer_s": float(seconds.sum()),
+            "optimizer_ms_median": float(np.median(seconds) * 1e3),
+            "optimizer_ms_p95": float(np.percentile(seconds, 95) * 1e3),
+            "evals_per_step": float(self.n_evals / max(self.n_calls, 1)),
+        }

@@ -1,0 +1,1 @@
+"""Optimizer plugins bundled with the harness; each is one class with ``minimize(problem, rng) -> Front``."""

@@ -1,0 +1,1 @@
+"""Benchmark problems: the validation suite and the bearing-only localization closed loop."""
