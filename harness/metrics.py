@@ -84,3 +84,26 @@ def front_quality(obtained: np.ndarray, reference: np.ndarray, hv_margin: float 
         "hv": hv,
         "hv_ratio": hv / hv_ref if hv_ref > 0 else float("nan"),
     }
+
+
+#: which way is better for metrics whose name does not say it by the rules in :func:`direction`
+DIRECTIONS = {
+    "hv": "max",
+    "hv_ratio": "max",
+    "efficiency": "min",  # pos_rmse over its Cramer-Rao bound: 1 is the best possible
+    "n_evals": "min",
+    "wall_s": "min",
+}
+#: a metric whose name contains one of these is an error, a distance, a count of bad events or a cost
+_LOWER_IS_BETTER = ("rmse", "err", "gd", "violation", "infeasible", "unobservable", "cond", "_ms_", "evals")
+
+
+def direction(metric: str) -> str | None:
+    """``"min"`` or ``"max"`` when lower or higher values of ``metric`` are better, ``None`` when neither."""
+    if metric in DIRECTIONS:
+        return DIRECTIONS[metric]
+    if metric.startswith("hv"):
+        return "max"
+    if any(marker in metric for marker in _LOWER_IS_BETTER) or metric.endswith("_s"):
+        return "min"
+    return None

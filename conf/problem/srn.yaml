@@ -1,0 +1,5 @@
+# SRN from pymoo, scored against its true Pareto front (one optimizer call per run)
+_target_: problems.validation.ValidationProblem
+name: srn
+n_var: null          # null keeps the standard size
+n_front_points: 1000 # size of the reference front

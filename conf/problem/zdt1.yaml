@@ -1,0 +1,5 @@
+# ZDT1 from pymoo, scored against its true Pareto front (one optimizer call per run)
+_target_: problems.validation.ValidationProblem
+name: zdt1
+n_var: null          # null keeps the standard size
+n_front_points: 1000 # size of the reference front

@@ -1,0 +1,32 @@
+"""``python -m harness [overrides] [-m|--multirun]``.
+
+Stock Hydra only accepts ``-m`` before the overrides; users put it anywhere
+(``python -m harness optimizer=nsga2 -m 'seed=range(3)'``), so it is moved to the front first.
+"""
+
+from __future__ import annotations
+
+import sys
+
+MULTIRUN_FLAGS = ("-m", "--multirun")
+
+
+def normalize_argv(argv: list[str]) -> list[str]:
+    """Move ``-m``/``--multirun`` (wherever it stands) right after the program name."""
+    program, rest = argv[:1], argv[1:]
+    flags = [a for a in rest if a in MULTIRUN_FLAGS]
+    others = [a for a in rest if a not in MULTIRUN_FLAGS]
+    return program + flags[:1] + others
+
+
+def main() -> None:
+    sys.argv = normalize_argv(sys.argv)
+    from harness import app
+
+    app.task()
+    if app.failures:
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

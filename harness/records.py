@@ -1,0 +1,157 @@
+"""The run record: what every job writes, how it is written (atomically) and read back (tolerantly).
+
+A job's output directory holds ``record.json`` (the completion marker, written last) and, when the problem
+produces them, ``trace.csv`` and further ``<name>.csv`` tables. Each file is written to a temporary name in
+the same directory and moved into place, so a reader never sees half a file.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import math
+import os
+import platform
+import subprocess
+import tempfile
+import warnings
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+RECORD_NAME = "record.json"
+REQUIRED_FIELDS = ("problem", "optimizer", "seed", "status", "metrics", "config")
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` so that readers see either the old file or the whole new one."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_csv(path: Path, table: pd.DataFrame) -> None:
+    atomic_write_text(path, table.to_csv(index=False))
+
+
+def _json_safe(value: Any) -> Any:
+    """NaN and infinities become ``null`` (JSON has no such numbers); numpy scalars become Python numbers."""
+    if isinstance(value, dict):
+        return {str(k): _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def write_record(output_dir: Path, record: dict) -> Path:
+    path = Path(output_dir) / RECORD_NAME
+    atomic_write_text(path, json.dumps(_json_safe(record), indent=2, sort_keys=False) + "\n")
+    return path
+
+
+def config_hash(config: dict) -> str:
+    """A stable hash of a resolved job config (what decides whether two jobs are the same)."""
+    canonical = json.dumps(_json_safe(config), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+
+
+@functools.lru_cache(maxsize=1)
+def versions() -> dict[str, str]:
+    """Versions of Python, the numerical stack, Hydra, this package, and the git commit when available."""
+    import hydra
+    import numpy
+    import pymoo
+    import scipy
+
+    import harness
+
+    found = {
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "pymoo": pymoo.__version__,
+        "hydra": hydra.__version__,
+        "harness": harness.__version__,
+    }
+    commit = _git_commit(Path(harness.__file__).resolve().parent.parent)
+    if commit:
+        found["git_commit"] = commit
+    return found
+
+
+def _git_commit(repo: Path) -> str | None:
+    try:
+        head = subprocess.run(
+            ["git", "-C", str(repo), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(repo), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True, text=True, timeout=5, check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return f"{head}+dirty" if dirty else head
+
+
+def read_record(path: Path) -> dict | None:
+    """The record at ``path``, or ``None`` (with a warning) if it is unreadable or not a harness record."""
+    try:
+        record = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        warnings.warn(f"skipping unreadable record {path}: {err}", stacklevel=2)
+        return None
+    if not isinstance(record, dict) or any(key not in record for key in REQUIRED_FIELDS):
+        warnings.warn(f"skipping {path}: not a harness record (needs {', '.join(REQUIRED_FIELDS)})", stacklevel=2)
+        return None
+    record["path"] = str(Path(path).parent)
+    return record
+
+
+def read_records(root: Path) -> list[dict]:
+    """Every readable record under ``root`` (a run directory, a sweep, or a whole results tree)."""
+    root = Path(root)
+    paths = [root] if root.is_file() else sorted(root.rglob(RECORD_NAME))
+    return [record for record in map(read_record, paths) if record is not None]
+
+
+def flatten(config: dict, prefix: str = "") -> dict[str, Any]:
+    """``{"problem": {"theta0": 30}}`` -> ``{"problem.theta0": 30}``."""
+    flat: dict[str, Any] = {}
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            flat.update(flatten(value, f"{name}."))
+        else:
+            flat[name] = value
+    return flat
+
+
+def records_table(records: list[dict]) -> pd.DataFrame:
+    """One row per record: ``problem, optimizer, seed, status, error, path``, every config key flattened
+    (``problem.theta0``), and every metric under its own name."""
+    rows = []
+    for record in records:
+        row = {key: value for key, value in flatten(record.get("config") or {}).items() if not key.endswith("_target_")}
+        row.update(
+            problem=record["problem"], optimizer=record["optimizer"], seed=record["seed"], status=record["status"],
+            error=record.get("error"), path=record.get("path"), wall_s=record.get("wall_s"),
+        )
+        for name, value in (record.get("metrics") or {}).items():
+            row[name] = float("nan") if value is None else value
+        rows.append(row)
+    return pd.DataFrame(rows)

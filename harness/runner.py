@@ -1,0 +1,121 @@
+"""One job: build the problem and the optimizer from the config, seed them, run, and write the record.
+
+Seeding: the job's single integer ``seed`` is split with ``numpy.random.SeedSequence(seed).spawn(2)`` into
+one stream for the problem (for example measurement noise) and one for the optimizer, so seed ``s`` gives
+every optimizer the same noise and paired comparisons across arms are valid.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from hydra.errors import InstantiationException
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from harness.api import NullProgress
+from harness.checks import ConfigError
+from harness.measure import MeasuredOptimizer, PluginError
+from harness.records import atomic_write_csv, config_hash, read_record, versions, write_record
+from harness.schema import validate_node
+
+#: config keys that change how a job runs but not what it computes (left out of the config hash)
+NON_SEMANTIC_KEYS = ("resume", "progress", "plot", "report_by")
+
+
+@dataclass
+class JobSpec:
+    """What the runner needs besides the config: names, overrides and where to write."""
+
+    problem_name: str
+    optimizer_name: str
+    output_dir: Path
+    overrides: list[str]
+
+
+def job_config(cfg: DictConfig) -> dict:
+    """The resolved config that defines a job's result (no Hydra node, no run-only switches)."""
+    config = OmegaConf.to_container(cfg, resolve=True)
+    config.pop("hydra", None)
+    for key in NON_SEMANTIC_KEYS:
+        config.pop(key, None)
+    return config
+
+
+def streams(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """Independent (problem, optimizer) generators from one integer seed."""
+    problem_seq, optimizer_seq = np.random.SeedSequence(seed).spawn(2)
+    return np.random.default_rng(problem_seq), np.random.default_rng(optimizer_seq)
+
+
+def build(node: DictConfig, group: str):
+    """Validate and instantiate one ``_target_`` node; errors become :class:`ConfigError` naming ``group.key``."""
+    validate_node(node, group)
+    try:
+        return instantiate(node, _convert_="all")
+    except InstantiationException as err:
+        cause = err.__cause__ or err
+        if isinstance(cause, ConfigError):
+            raise ConfigError(f"{group}.{cause.key}", cause.message) from None
+        raise ConfigError(group, f"could not build {node.get('_target_')}: {_one_line(cause)}") from None
+
+
+def _one_line(err: BaseException) -> str:
+    text = str(err).strip().splitlines()
+    return f"{type(err).__name__}: {text[0] if text else ''}".rstrip(": ")
+
+
+def previous_ok(output_dir: Path, digest: str) -> dict | None:
+    """The ``ok`` record already in ``output_dir`` for the same config, if any (for resuming sweeps)."""
+    path = Path(output_dir) / "record.json"
+    if not path.exists():
+        return None
+    record = read_record(path)
+    if record and record.get("status") == "ok" and record.get("config_hash") == digest:
+        return record
+    return None
+
+
+def run_job(cfg: DictConfig, spec: JobSpec, progress=None) -> dict:
+    """Run one job and write its record; never raises for a failure of the job itself (it is recorded)."""
+    config = job_config(cfg)
+    digest = config_hash(config)
+    record = {
+        "problem": spec.problem_name,
+        "optimizer": spec.optimizer_name,
+        "seed": int(cfg.seed),
+        "status": "failed",
+        "error": None,
+        "metrics": {},
+        "config": config,
+        "config_hash": digest,
+        "overrides": list(spec.overrides),
+        "versions": versions(),
+        "wall_s": None,
+    }
+    start = time.perf_counter()
+    try:
+        problem = build(cfg.problem, "problem")
+        optimizer = build(cfg.optimizer, "optimizer")
+        problem_rng, optimizer_rng = streams(int(cfg.seed))
+        measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name)
+        result = problem.run(measured, problem_rng, progress or NullProgress())
+        if result.trace is not None:
+            atomic_write_csv(spec.output_dir / "trace.csv", result.trace)
+        for name, table in result.tables.items():
+            atomic_write_csv(spec.output_dir / f"{name}.csv", table)
+        record["metrics"] = {**measured.summary(), **result.metrics}
+        record["status"] = "ok"
+    except (ConfigError, PluginError) as err:
+        record["error"] = str(err)
+    except Exception as err:  # a crashing plugin or problem: record it, keep the sweep going
+        record["error"] = _one_line(err)
+        record["traceback"] = traceback.format_exc()
+    record["wall_s"] = time.perf_counter() - start
+    record["finished"] = time.time()
+    write_record(spec.output_dir, record)
+    return record

@@ -1,0 +1,109 @@
+"""Structured-config schemas: the top-level config, and schemas generated from each plugin's constructor.
+
+A plugin's tunables are its constructor's annotated keyword arguments, so the schema of an ``optimizer``
+or ``problem`` node is generated from its ``_target_``'s signature (one source of truth, nothing to
+register for third-party plugins). Validating a node against it catches misspelled keys and wrong types
+with OmegaConf's own messages, reported as ``optimizer.pop_size: ...``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import types
+import typing
+from dataclasses import dataclass, field
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from hydra.utils import get_object
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from harness.checks import ConfigError
+
+
+@dataclass
+class HarnessConfig:
+    """The top-level config (``conf/config.yaml``); ``problem`` and ``optimizer`` are validated per target."""
+
+    problem: Any = None
+    optimizer: Any = None
+    seed: int = 0
+    resume: bool = True
+    progress: bool = True
+    plot: bool = True
+    report_by: list[str] = field(default_factory=lambda: ["problem", "optimizer"])
+
+
+def register() -> None:
+    ConfigStore.instance().store(name="harness_schema", node=HarnessConfig)
+
+
+_SIMPLE = (int, float, bool, str)
+
+
+def _omegaconf_type(annotation: Any) -> Any:
+    """The annotation itself where OmegaConf can enforce it (``int``, ``float | None``, ``list[str]``...), else Any."""
+    if annotation in _SIMPLE or annotation is Any:
+        return annotation
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin in (typing.Union, types.UnionType):
+        rest = [a for a in args if a is not type(None)]
+        if len(rest) == 1 and len(args) == 2 and rest[0] in _SIMPLE:
+            return typing.Optional[rest[0]]
+        return Any
+    if origin in (list, tuple) and len(args) >= 1 and args[0] in _SIMPLE:
+        return list[args[0]]
+    return Any
+
+
+def schema_for(target: str) -> type | None:
+    """A dataclass mirroring ``target``'s keyword arguments, or ``None`` if it takes ``**kwargs``."""
+    obj = get_object(target)
+    signature = inspect.signature(obj)
+    try:
+        hints = typing.get_type_hints(obj.__init__ if inspect.isclass(obj) else obj)
+    except Exception:  # unresolvable annotations: fall back to untyped fields
+        hints = {}
+    fields = []
+    for name, param in signature.parameters.items():
+        if param.kind is param.VAR_KEYWORD:
+            return None
+        if param.kind in (param.VAR_POSITIONAL, param.POSITIONAL_ONLY):
+            continue
+        kind = _omegaconf_type(hints.get(name, Any))
+        if param.default is inspect.Parameter.empty:
+            fields.append((name, kind))
+        elif isinstance(param.default, (list, dict)):
+            fields.append((name, kind, field(default_factory=lambda d=param.default: type(d)(d))))
+        else:
+            fields.append((name, kind, field(default=param.default)))
+    fields.sort(key=lambda f: len(f) > 2)  # dataclasses need fields without defaults first
+    return dataclasses.make_dataclass(f"{getattr(obj, '__name__', 'Target')}Schema", fields)
+
+
+def validate_node(node: DictConfig, group: str) -> DictConfig:
+    """Check a ``_target_`` node against its generated schema; raise :class:`ConfigError` naming the key."""
+    if node is None or "_target_" not in node:
+        raise ConfigError(group, "has no _target_ (which class to build?)")
+    target = node._target_
+    try:
+        schema = schema_for(target)
+    except Exception as err:
+        raise ConfigError(f"{group}._target_", f"cannot import {target!r}: {err}") from None
+    if schema is None:
+        return node
+    body = OmegaConf.to_container(node, resolve=True)
+    body.pop("_target_")
+    try:
+        OmegaConf.merge(OmegaConf.structured(schema), body)
+    except OmegaConfBaseException as err:
+        key = getattr(err, "full_key", None) or getattr(err, "key", None) or "?"
+        message = str(getattr(err, "msg", err)).splitlines()[0]
+        if "not in" in message:
+            allowed = ", ".join(f.name for f in dataclasses.fields(schema))
+            message = f"unknown key for {target} (valid keys: {allowed})"
+        raise ConfigError(f"{group}.{key}", message) from None
+    return node

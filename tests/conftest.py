@@ -1,0 +1,32 @@
+"""Shared helpers: run the CLI as a user would, in a scratch directory."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def run_cli(*args: str, cwd: Path, module: str = "harness", env: dict | None = None, timeout: float = 600):
+    """``python -m <module> args...`` in ``cwd``; returns the CompletedProcess (text output)."""
+    full_env = {**os.environ, "HYDRA_FULL_ERROR": "", **(env or {})}
+    full_env.pop("HYDRA_FULL_ERROR")
+    return subprocess.run(
+        [sys.executable, "-m", module, *args], cwd=cwd, env=full_env, capture_output=True, text=True, timeout=timeout
+    )
+
+
+@pytest.fixture
+def cli(tmp_path):
+    """Run ``python -m harness`` (or another module) from a fresh directory that is not the repo."""
+
+    def call(*args: str, module: str = "harness", env: dict | None = None, timeout: float = 600):
+        return run_cli(*args, cwd=tmp_path, module=module, env=env, timeout=timeout)
+
+    call.cwd = tmp_path
+    return call

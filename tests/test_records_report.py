@@ -1,0 +1,95 @@
+"""Records are written atomically and read tolerantly; the report groups, summarises and marks the best."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from harness import report
+from harness.records import atomic_write_text, config_hash, read_records, write_record
+
+
+def _record(optimizer: str, seed: int, igd: float, hv: float, theta0: float = 30.0, status: str = "ok") -> dict:
+    return {
+        "problem": "p", "optimizer": optimizer, "seed": seed, "status": status, "error": None,
+        "metrics": {"igd": igd, "hv": hv, "n_front": 5.0},
+        "config": {"seed": seed, "problem": {"theta0": theta0}, "optimizer": {"pop_size": 10}},
+    }
+
+
+@pytest.fixture
+def results(tmp_path):
+    for i, (opt, igd, hv) in enumerate([("a", 1.0, 0.5), ("a", 3.0, 0.7), ("b", 0.5, 0.2), ("b", 0.7, 0.4)]):
+        write_record(tmp_path / f"job{i}", _record(opt, i, igd, hv, theta0=15.0 * (i % 2)))
+    write_record(tmp_path / "job9", _record("b", 9, float("nan"), 0.0, status="failed"))
+    return tmp_path
+
+
+def test_atomic_write_leaves_no_temporary_files(tmp_path):
+    atomic_write_text(tmp_path / "x.json", "{}")
+    assert [p.name for p in tmp_path.iterdir()] == ["x.json"]
+
+
+def test_nan_metrics_are_written_as_null(tmp_path):
+    write_record(tmp_path, _record("a", 0, float("nan"), 1.0))
+    assert json.loads((tmp_path / "record.json").read_text())["metrics"]["igd"] is None
+
+
+def test_truncated_and_foreign_records_are_skipped_with_a_warning(results):
+    (results / "broken").mkdir()
+    (results / "broken" / "record.json").write_text('{"problem": "p", "optim')
+    (results / "foreign").mkdir()
+    (results / "foreign" / "record.json").write_text('{"hello": 1}')
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        records = read_records(results)
+    assert len(records) == 5
+    assert len(caught) == 2
+
+
+def test_summary_is_tidy_and_statistics_are_right(results):
+    summary = report.summarize(read_records(results))
+    igd_a = summary[(summary["optimizer"] == "a") & (summary["metric"] == "igd")].iloc[0]
+    assert igd_a["n"] == 2 and igd_a["mean"] == pytest.approx(2.0) and igd_a["std"] == pytest.approx(np.sqrt(2.0))
+    assert igd_a["median"] == 2.0 and igd_a["min"] == 1.0 and igd_a["max"] == 3.0
+    assert list(summary.columns) == ["problem", "optimizer", "metric", "n", "mean", "std", "median", "min", "max"]
+
+
+def test_group_by_any_config_key(results):
+    summary = report.summarize(read_records(results), by=["problem.theta0"], metrics=["igd"])
+    assert sorted(summary["problem.theta0"]) == [0.0, 15.0]
+
+
+def test_unknown_group_key_is_named(results):
+    with pytest.raises(KeyError, match="problem.nope"):
+        report.summarize(read_records(results), by=["problem.nope"])
+
+
+def test_latex_bolds_the_best_in_the_right_direction(results):
+    summary = report.summarize(read_records(results), metrics=["igd", "hv"])
+    latex = report.to_latex(summary, ["problem", "optimizer"])
+    assert "\\toprule" in latex and "\\bottomrule" in latex
+    lines = {line.split("&")[1].strip(): line for line in latex.splitlines() if line.startswith("p &")}
+    igd_a, hv_a = lines["a"].split("&")[2:4]
+    igd_b, hv_b = lines["b"].split("&")[2:4]
+    assert "textbf" in igd_b and "textbf" not in igd_a  # lower igd is better
+    assert "textbf" in hv_a and "textbf" not in hv_b  # higher hv is better
+
+
+def test_report_cli_writes_both_files_and_warns_on_bad_records(results, cli):
+    (results / "broken").mkdir()
+    (results / "broken" / "record.json").write_text("{not json")
+    out = cli(str(results), "--out", str(results / "tables"), module="harness.report")
+    assert out.returncode == 0, out.stderr
+    assert "warning: skipping unreadable record" in out.stderr
+    assert (results / "tables" / "summary.tex").exists()
+    assert len(pd.read_csv(results / "tables" / "summary.csv")) == 2 * 3
+
+
+def test_config_hash_ignores_key_order():
+    assert config_hash({"a": 1, "b": {"c": 2}}) == config_hash({"b": {"c": 2}, "a": 1})
+    assert config_hash({"a": 1}) != config_hash({"a": 2})
