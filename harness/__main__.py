@@ -23,7 +23,12 @@ def main() -> None:
     sys.argv = normalize_argv(sys.argv)
     from harness import app
 
-    app.task()
+    try:
+        app.task()
+    except KeyboardInterrupt:
+        where = f" into {app.sweep_dir}" if app.sweep_dir else ""
+        print(f"\ninterrupted: finished jobs kept their records; rerun the same command{where} to finish", file=sys.stderr)
+        sys.exit(130)
     if app.failures:
         sys.exit(1)
 

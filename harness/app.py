@@ -27,6 +27,8 @@ CONFIG_DIR = str(Path(__file__).resolve().parent.parent / "conf")
 
 #: set by the task (single runs) and by the sweep callback (multiruns); read by ``__main__``
 failures: list[str] = []
+#: the running sweep's directory, to tell an interrupted user where to resume
+sweep_dir: str | None = None
 
 
 def _job_line(record: dict, spec: JobSpec, skipped: bool = False) -> str:
@@ -53,6 +55,9 @@ def task(cfg: DictConfig) -> dict:
         overrides=list(hydra_cfg.overrides.task),
     )
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
+    if multirun:
+        global sweep_dir
+        sweep_dir = hydra_cfg.sweep.dir
     if multirun and cfg.resume:
         done = previous_ok(spec.output_dir, config_hash(job_config(cfg)))
         if done is not None:

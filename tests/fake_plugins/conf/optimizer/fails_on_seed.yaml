@@ -1,0 +1,3 @@
+_target_: fake_plugins.FailsOnSeed
+seed: ${seed}
+bad_seed: 1
