@@ -9,19 +9,23 @@ seed: 0            # one integer; split into independent problem and optimizer s
 resume: true       # in a multirun, skip jobs whose ok record with the same config is already there
 progress: true     # progress bar for a single run on a terminal
 plot: true         # draw a single run's figures when it has a trace
-report_by: [problem, optimizer]   # how the end-of-sweep table groups records
+report:            # the end-of-sweep tables (python -m harness.report does the same on demand)
+  by: [problem, optimizer]
+  metrics: null    # null: every metric
+  control: null    # the arm the others are tested against; null: the first
+  paper_table: null  # the paper's table (2, 3, 5, 6) to show beside ours
 
 hydra:
   run:
-    dir: results/runs/${hydra:runtime.choices.problem}/${hydra:runtime.choices.optimizer}/${now:%Y-%m-%d_%H-%M-%S.%f}
+    dir: ${hydra:runtime.cwd}/results/runs/${hydra:runtime.choices.problem}/${hydra:runtime.choices.optimizer}/${now:%Y-%m-%d_%H-%M-%S.%f}
   sweep:
-    dir: results/multirun/${now:%Y-%m-%d_%H-%M-%S.%f}
+    dir: ${hydra:runtime.cwd}/results/multirun/${now:%Y-%m-%d_%H-%M-%S.%f}
     subdir: ${hydra.job.override_dirname}
   job:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [resume, progress, plot, report_by, hydra.launcher.n_jobs]
+        exclude_keys: [resume, progress, plot, report.by, report.metrics, report.control, report.paper_table, hydra.launcher.n_jobs]
   callbacks:
     sweep_summary:
       _target_: harness.sweep.SweepSummary

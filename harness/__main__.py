@@ -2,20 +2,31 @@
 
 Stock Hydra only accepts ``-m`` before the overrides; users put it anywhere
 (``python -m harness optimizer=nsga2 -m 'seed=range(3)'``), so it is moved to the front first.
+Relative ``hydra.run.dir`` / ``hydra.sweep.dir`` values are made absolute against the directory the
+command was typed in, so workers of any launcher (whose working directory may differ) write there.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 
 MULTIRUN_FLAGS = ("-m", "--multirun")
+OUTPUT_DIR_KEYS = ("hydra.run.dir=", "hydra.sweep.dir=")
+
+
+def _absolute_output_dir(arg: str) -> str:
+    for key in OUTPUT_DIR_KEYS:
+        if arg.startswith(key) and not os.path.isabs(arg[len(key):]) and "${" not in arg:
+            return key + os.path.abspath(arg[len(key):])
+    return arg
 
 
 def normalize_argv(argv: list[str]) -> list[str]:
     """Move ``-m``/``--multirun`` (wherever it stands) right after the program name."""
     program, rest = argv[:1], argv[1:]
     flags = [a for a in rest if a in MULTIRUN_FLAGS]
-    others = [a for a in rest if a not in MULTIRUN_FLAGS]
+    others = [_absolute_output_dir(a) for a in rest if a not in MULTIRUN_FLAGS]
     return program + flags[:1] + others
 
 

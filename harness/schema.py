@@ -13,7 +13,7 @@ import inspect
 import types
 import typing
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
 from hydra.utils import get_object
@@ -21,6 +21,16 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from harness.checks import ConfigError
+
+
+@dataclass
+class ReportConfig:
+    """How the end-of-sweep tables are made (see ``python -m harness.report --help``)."""
+
+    by: list[str] = field(default_factory=lambda: ["problem", "optimizer"])
+    metrics: Optional[list[str]] = None
+    control: Optional[str] = None
+    paper_table: Optional[int] = None
 
 
 @dataclass
@@ -33,7 +43,7 @@ class HarnessConfig:
     resume: bool = True
     progress: bool = True
     plot: bool = True
-    report_by: list[str] = field(default_factory=lambda: ["problem", "optimizer"])
+    report: ReportConfig = field(default_factory=ReportConfig)
 
 
 def register() -> None:

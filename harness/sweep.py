@@ -38,7 +38,11 @@ class SweepSummary(Callback):
             flush=True,
         )
         if records:
-            written = report.write_summary(records, sweep_dir, by=list(config.get("report_by") or []) or None)
+            settings = config.report
+            written = report.write_summary(
+                records, sweep_dir, by=list(settings.by) if settings.by else None,
+                metrics=list(settings.metrics) if settings.metrics else None,
+            )
             print("summary: " + ", ".join(str(p) for p in written), flush=True)
         if failed:
             names = ", ".join(f"{Path(r['path']).name} ({r['error']})" for r in failed)
