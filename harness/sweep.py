@@ -42,6 +42,8 @@ class SweepSummary(Callback):
             written = report.write_summary(
                 records, sweep_dir, by=list(settings.by) if settings.by else None,
                 metrics=list(settings.metrics) if settings.metrics else None,
+                control=None if settings.control is None else str(settings.control),
+                paper=settings.paper_table or False,
             )
             print("summary: " + ", ".join(str(p) for p in written), flush=True)
         if failed:

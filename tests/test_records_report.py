@@ -56,7 +56,7 @@ def test_summary_is_tidy_and_statistics_are_right(results):
     igd_a = summary[(summary["optimizer"] == "a") & (summary["metric"] == "igd")].iloc[0]
     assert igd_a["n"] == 2 and igd_a["mean"] == pytest.approx(2.0) and igd_a["std"] == pytest.approx(np.sqrt(2.0))
     assert igd_a["median"] == 2.0 and igd_a["min"] == 1.0 and igd_a["max"] == 3.0
-    assert list(summary.columns) == ["problem", "optimizer", "metric", "n", "mean", "std", "median", "min", "max"]
+    assert list(summary.columns) == ["problem", "optimizer", "metric", "n", "mean", "std", "median", "q1", "q3", "min", "max"]
 
 
 def test_group_by_any_config_key(results):
