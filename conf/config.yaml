@@ -6,6 +6,7 @@ defaults:
   - _self_
 
 seed: 0            # one integer; split into independent problem and optimizer streams
+launch_dir: .      # where relative output dirs start; python -m harness sets it to the current directory
 resume: true       # in a multirun, skip jobs whose ok record with the same config is already there
 progress: true     # progress bar for a single run on a terminal
 plot: true         # draw a single run's figures when it has a trace
@@ -17,15 +18,15 @@ report:            # the end-of-sweep tables (python -m harness.report does the 
 
 hydra:
   run:
-    dir: ${hydra:runtime.cwd}/results/runs/${hydra:runtime.choices.problem}/${hydra:runtime.choices.optimizer}/${now:%Y-%m-%d_%H-%M-%S.%f}
+    dir: ${launch_dir}/results/runs/${hydra:runtime.choices.problem}/${hydra:runtime.choices.optimizer}/${now:%Y-%m-%d_%H-%M-%S.%f}
   sweep:
-    dir: ${hydra:runtime.cwd}/results/multirun/${now:%Y-%m-%d_%H-%M-%S.%f}
+    dir: ${launch_dir}/results/multirun/${now:%Y-%m-%d_%H-%M-%S.%f}
     subdir: ${hydra.job.override_dirname}
   job:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [resume, progress, plot, report.by, report.metrics, report.control, report.paper_table, hydra.launcher.n_jobs]
+        exclude_keys: [launch_dir, resume, progress, plot, report.by, report.metrics, report.control, report.paper_table, hydra.launcher.n_jobs]
   callbacks:
     sweep_summary:
       _target_: harness.sweep.SweepSummary

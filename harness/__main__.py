@@ -2,8 +2,9 @@
 
 Stock Hydra only accepts ``-m`` before the overrides; users put it anywhere
 (``python -m harness optimizer=nsga2 -m 'seed=range(3)'``), so it is moved to the front first.
-Relative ``hydra.run.dir`` / ``hydra.sweep.dir`` values are made absolute against the directory the
-command was typed in, so workers of any launcher (whose working directory may differ) write there.
+Output directories must not depend on a worker's working directory (Ray workers have their own), so
+relative ``hydra.run.dir`` / ``hydra.sweep.dir`` values are made absolute, and ``launch_dir`` (where the
+default ``results/`` lives) is set to the directory the command was typed in.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ def normalize_argv(argv: list[str]) -> list[str]:
     program, rest = argv[:1], argv[1:]
     flags = [a for a in rest if a in MULTIRUN_FLAGS]
     others = [_absolute_output_dir(a) for a in rest if a not in MULTIRUN_FLAGS]
+    if not any(a.startswith("launch_dir=") for a in others):
+        others.append(f"launch_dir={os.getcwd()}")
     return program + flags[:1] + others
 
 

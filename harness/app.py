@@ -52,7 +52,7 @@ def task(cfg: DictConfig) -> dict:
         problem_name=hydra_cfg.runtime.choices.get("problem", "?"),
         optimizer_name=hydra_cfg.runtime.choices.get("optimizer", "?"),
         output_dir=Path(hydra_cfg.runtime.output_dir),
-        overrides=list(hydra_cfg.overrides.task),
+        overrides=[o for o in hydra_cfg.overrides.task if not o.startswith("launch_dir=")],
     )
     multirun = hydra_cfg.mode == RunMode.MULTIRUN
     if multirun:

@@ -24,7 +24,7 @@ from harness.records import atomic_write_csv, config_hash, read_record, versions
 from harness.schema import validate_node
 
 #: config keys that change how a job runs but not what it computes (left out of the config hash)
-NON_SEMANTIC_KEYS = ("resume", "progress", "plot", "report")
+NON_SEMANTIC_KEYS = ("launch_dir", "resume", "progress", "plot", "report")
 
 
 @dataclass

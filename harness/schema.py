@@ -40,6 +40,7 @@ class HarnessConfig:
     problem: Any = None
     optimizer: Any = None
     seed: int = 0
+    launch_dir: str = "."
     resume: bool = True
     progress: bool = True
     plot: bool = True
@@ -84,12 +85,13 @@ def schema_for(target: str) -> type | None:
         if param.kind in (param.VAR_POSITIONAL, param.POSITIONAL_ONLY):
             continue
         kind = _omegaconf_type(hints.get(name, Any))
-        if param.default is inspect.Parameter.empty:
+        default = param.default.item() if hasattr(param.default, "item") and not isinstance(param.default, (list, dict)) else param.default
+        if default is inspect.Parameter.empty:
             fields.append((name, kind))
-        elif isinstance(param.default, (list, dict)):
-            fields.append((name, kind, field(default_factory=lambda d=param.default: type(d)(d))))
-        else:
-            fields.append((name, kind, field(default=param.default)))
+        elif isinstance(default, (list, dict)):
+            fields.append((name, kind, field(default_factory=lambda d=default: type(d)(d))))
+        else:  # numpy scalars as defaults become Python numbers, which OmegaConf accepts
+            fields.append((name, kind, field(default=default)))
     fields.sort(key=lambda f: len(f) > 2)  # dataclasses need fields without defaults first
     return dataclasses.make_dataclass(f"{getattr(obj, '__name__', 'Target')}Schema", fields)
 

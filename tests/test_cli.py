@@ -10,10 +10,19 @@ import pytest
 from harness.__main__ import normalize_argv
 
 
-def test_normalize_argv_moves_multirun_flag_to_front():
-    assert normalize_argv(["prog", "optimizer=nsga2", "-m", "seed=range(3)"]) == ["prog", "-m", "optimizer=nsga2", "seed=range(3)"]
-    assert normalize_argv(["prog", "a=1", "--multirun"]) == ["prog", "--multirun", "a=1"]
-    assert normalize_argv(["prog", "a=1"]) == ["prog", "a=1"]
+def test_normalize_argv_moves_multirun_flag_to_front(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    here = f"launch_dir={tmp_path}"
+    assert normalize_argv(["prog", "optimizer=nsga2", "-m", "seed=range(3)"]) == ["prog", "-m", "optimizer=nsga2", "seed=range(3)", here]
+    assert normalize_argv(["prog", "a=1", "--multirun"]) == ["prog", "--multirun", "a=1", here]
+    assert normalize_argv(["prog", "hydra.sweep.dir=s"]) == ["prog", f"hydra.sweep.dir={tmp_path / 's'}", here]
+
+
+def test_default_sweep_dir_is_under_results_multirun(cli):
+    out = cli("problem=zdt1", "optimizer=nsga2", "optimizer.n_iter=1", "-m", "seed=0")
+    assert out.returncode == 0, out.stderr
+    (record,) = (cli.cwd / "results" / "multirun").glob("*/*/record.json")
+    assert json.loads(record.read_text())["overrides"] == ["problem=zdt1", "optimizer=nsga2", "optimizer.n_iter=1", "seed=0"]
 
 
 def test_multirun_flag_after_overrides_writes_ok_records_and_summary(cli):

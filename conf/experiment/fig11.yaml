@@ -16,7 +16,7 @@ report:
 
 hydra:
   sweep:
-    dir: ${hydra:runtime.cwd}/results/experiments/fig11
+    dir: ${launch_dir}/results/experiments/fig11
   sweeper:
     params:
       problem.theta0: 15,25,35,45,55,65,75

@@ -13,7 +13,7 @@ report:
 
 hydra:
   sweep:
-    dir: ${hydra:runtime.cwd}/results/experiments/table2
+    dir: ${launch_dir}/results/experiments/table2
   sweeper:
     params:
       problem.mode: open,closed

@@ -16,7 +16,7 @@ report:
 
 hydra:
   sweep:
-    dir: ${hydra:runtime.cwd}/results/experiments/table3
+    dir: ${launch_dir}/results/experiments/table3
   sweeper:
     params:
       problem.delta: 0.06,0.08,0.10

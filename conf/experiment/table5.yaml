@@ -13,7 +13,7 @@ report:
 
 hydra:
   sweep:
-    dir: ${hydra:runtime.cwd}/results/experiments/table5_6
+    dir: ${launch_dir}/results/experiments/table5_6
   sweeper:
     params:
       optimizer: ncmogwo,mopso,moaoa,sqp,nsga2

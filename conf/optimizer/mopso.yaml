@@ -1,0 +1,15 @@
+# MOPSO (Coello et al. 2004, as in the Yarpiz ypea121 code). Defaults: Table 4, then Yarpiz's.
+# pop_size x (n_iter + 1) evaluations plus one per mutant (about 140 with these values)
+_target_: optimizers.mopso.MOPSO
+pop_size: 100       # particles (Table 4)
+n_iter: 10          # iterations (Table 4)
+archive_size: 50    # repository capacity (Table 4)
+w: 0.6              # inertia weight (Table 4)
+w_damp: 0.99        # inertia damping per iteration (Yarpiz)
+c1: 1.2             # personal learning coefficient (Table 4)
+c2: 2.0             # global learning coefficient (Table 4)
+n_grid: 7           # bounded grid cells per objective, plus two unbounded end cells (Yarpiz)
+alpha: 0.1          # grid inflation per side (Yarpiz)
+beta: 2.0           # leader selection pressure, weight exp(-beta n_c) (Table 4)
+gamma: 2.0          # deletion pressure, weight exp(gamma n_c) (Table 4)
+mu: 0.1             # mutation rate: probability (1 - (t-1)/(T-1))^(1/mu) (Yarpiz)

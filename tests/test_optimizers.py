@@ -1,0 +1,244 @@
+"""The paper's optimizers (NCMOGWOA, MOPSO, MOAOA, SQP) as plugins: conformance, parameters, configs,
+evaluation counting, constraints and quality against pymoo's NSGA-II."""
+
+from __future__ import annotations
+
+import importlib.util
+import inspect
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from omegaconf import OmegaConf
+
+from harness.api import MOProblem
+from harness.checks import ConfigError
+from harness.measure import MeasuredOptimizer
+from harness.runner import build
+from harness.testing import check_optimizer
+from optimizers.moaoa import MOAOA
+from optimizers.mopso import MOPSO
+from optimizers.ncmogwo import NCMOGWO
+from optimizers.nsga2 import NSGA2
+from optimizers.sqp import SQP
+from problems.validation import ValidationProblem
+
+REPO = Path(__file__).resolve().parent.parent
+CLASSES = {"ncmogwo": NCMOGWO, "mopso": MOPSO, "moaoa": MOAOA, "sqp": SQP, "nsga2": NSGA2}
+PAPER = ["ncmogwo", "mopso", "moaoa", "sqp"]
+
+
+def _benchmark_module():
+    """``benchmarks/validation_table.py`` (not an installed package), loaded once by path."""
+    name = "benchmarks_validation_table"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, REPO / "benchmarks" / "validation_table.py")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module  # its dataclasses look their module up by name
+        spec.loader.exec_module(module)
+    return sys.modules[name]
+
+
+# ---------------------------------------------------------------------------------------------- conformance
+@pytest.mark.parametrize("name", PAPER)
+def test_passes_the_conformance_suite(name):
+    measured = check_optimizer(CLASSES[name]())
+    assert measured["n_evals"] > 0
+
+
+# ---------------------------------------------------------------------------------------------- parameters
+BAD_VALUES = {
+    "ncmogwo": {"pop_size": 2, "n_iter": 0, "archive_size": 2, "n_grid": 2, "alpha": -0.1, "beta": -1.0,
+                "gamma": -1.0, "penalty": -1.0},
+    "mopso": {"pop_size": 0, "n_iter": 0, "archive_size": 0, "w": float("nan"), "w_damp": 1.5, "c1": -1.0,
+              "c2": -1.0, "n_grid": 0, "alpha": -1.0, "beta": -1.0, "gamma": -1.0, "mu": 1.5},
+    "moaoa": {"pop_size": 2, "n_iter": 0, "archive_size": 2, "alpha": 0.0, "mu": float("inf"), "moa_min": -0.1,
+              "moa_max": 1.1, "n_grid": 2, "grid_alpha": -1.0, "beta": -1.0, "gamma": -1.0, "penalty": -1.0},
+    "sqp": {"n_points": 1, "n_iter": 0, "tol": 0.0, "fd_step": 0.0, "scalarization": "chebyshev",
+            "augmentation": 1.0},
+}
+
+
+@pytest.mark.parametrize("name", PAPER)
+def test_every_parameter_is_validated_with_its_key_named(name):
+    cls = CLASSES[name]
+    tunables = [p for p in inspect.signature(cls).parameters]
+    assert set(BAD_VALUES[name]) == set(tunables), "every constructor argument needs a bad-value case"
+    for key, bad in BAD_VALUES[name].items():
+        with pytest.raises(ConfigError) as err:
+            cls(**{key: bad})
+        assert err.value.key == key, f"{name}({key}={bad!r}) blamed {err.value.key!r}"
+
+
+def test_mopso_mutation_rate_zero_is_rejected_and_moa_range_must_be_ordered():
+    with pytest.raises(ConfigError, match="mu"):
+        MOPSO(mu=0.0)
+    with pytest.raises(ConfigError, match="moa_max"):
+        MOAOA(moa_min=0.8, moa_max=0.5)
+
+
+# ---------------------------------------------------------------------------------------------- configs
+@pytest.mark.parametrize("name", list(CLASSES))
+def test_config_file_states_the_constructor_defaults_and_builds(name):
+    node = OmegaConf.load(REPO / "conf" / "optimizer" / f"{name}.yaml")
+    cls = CLASSES[name]
+    assert node._target_ == f"{cls.__module__}.{cls.__name__}"
+    defaults = {k: p.default for k, p in inspect.signature(cls).parameters.items()}
+    body = {k: v for k, v in OmegaConf.to_container(node).items() if k != "_target_"}
+    assert body == defaults, f"conf/optimizer/{name}.yaml differs from {cls.__name__}'s defaults"
+    assert isinstance(build(node, "optimizer"), cls)
+
+
+def test_paper_parameters_are_the_defaults():
+    wolves = NCMOGWO()
+    assert (wolves.pop_size, wolves.n_iter, wolves.archive_size) == (100, 10, 50)
+    assert (wolves.n_grid, wolves.alpha, wolves.beta, wolves.gamma, wolves.penalty) == (30, 0.1, 4.0, 2.0, 1000.0)
+    swarm = MOPSO()
+    assert (swarm.w, swarm.c1, swarm.c2, swarm.beta, swarm.gamma) == (0.6, 1.2, 2.0, 2.0, 2.0)
+    arithmetic = MOAOA()
+    assert (arithmetic.alpha, arithmetic.mu, arithmetic.beta, arithmetic.gamma) == (5.0, 0.499, 2.0, 2.0)
+
+
+# ---------------------------------------------------------------------------------------------- counting
+class Recording(MOProblem):
+    """A smooth 3-variable, 2-objective problem with one constraint that records every row it evaluates."""
+
+    def __init__(self):
+        super().__init__(3, 2, 1, [0.0, 0.0, 0.0], [1.0, 2.0, 4.0])
+        self.rows: list[np.ndarray] = []
+        self.calls = 0
+
+    def evaluate(self, X):
+        self.calls += 1
+        self.rows.extend(np.array(X, dtype=float))
+        F = np.column_stack([X[:, 0] ** 2 + X[:, 1], (X[:, 0] - 1) ** 2 + X[:, 2] / 4])
+        return F, (0.5 - X[:, 1] - X[:, 2])[:, None]
+
+
+@pytest.mark.parametrize("name", ["ncmogwo", "moaoa"])
+def test_one_evaluate_call_per_iteration(name):
+    problem = Recording()
+    MeasuredOptimizer(CLASSES[name](pop_size=20, n_iter=7), np.random.default_rng(0)).minimize(problem)
+    assert problem.calls == 8 and len(problem.rows) == 20 * 8
+
+
+def test_mopso_evaluates_the_swarm_then_the_mutants_once_per_iteration():
+    problem = Recording()
+    measured = MeasuredOptimizer(MOPSO(pop_size=20, n_iter=5), np.random.default_rng(0))
+    measured.minimize(problem)
+    assert problem.calls <= 1 + 2 * 5
+    assert measured.n_evals == len(problem.rows) > 20 * 6  # mutants cost evaluations too
+
+
+def test_sqp_sends_every_point_slsqp_visits_through_the_counted_evaluate(monkeypatch):
+    import optimizers.sqp as sqp_module
+
+    visited: list[np.ndarray] = []
+    real_minimize = sqp_module.scipy_minimize
+
+    def spying_minimize(fun, x0, jac=None, **kwargs):
+        def seen_fun(u):
+            visited.append(np.clip(np.array(u, dtype=float), 0.0, 1.0))
+            return fun(u)
+
+        def seen_jac(u):
+            visited.append(np.clip(np.array(u, dtype=float), 0.0, 1.0))
+            return jac(u)
+
+        return real_minimize(seen_fun, x0, jac=seen_jac, **kwargs)
+
+    monkeypatch.setattr(sqp_module, "scipy_minimize", spying_minimize)
+    problem = Recording()
+    measured = MeasuredOptimizer(SQP(n_points=6, n_iter=10), np.random.default_rng(1))
+    front = measured.minimize(problem)
+    assert measured.n_evals == len(problem.rows)
+    evaluated = {tuple(np.round(r, 12)) for r in problem.rows}
+    xl, width = problem.xl, problem.xu - problem.xl
+    missing = [u for u in visited if tuple(np.round(xl + u * width, 12)) not in evaluated]
+    assert visited and not missing, f"{len(missing)} points SLSQP asked for were not evaluated by the problem"
+    # finite differences are counted: at least n_var extra rows per gradient SLSQP asked for
+    assert measured.n_evals >= 6 + 6 * problem.n_var
+    assert len(front) >= 2
+
+
+def test_sqp_finite_difference_gradients_match_the_analytic_ones():
+    from optimizers.sqp import _Evaluations
+
+    problem = Recording()
+    ev = _Evaluations(problem, fd_step=1e-7)
+    u = np.array([0.3, 0.6, 1.0])  # at the upper bound of the last variable: backward difference
+    dF, dG = ev.jacobians(u)
+    x = problem.xl + u * (problem.xu - problem.xl)
+    width = problem.xu - problem.xl
+    analytic_F = np.array([[2 * x[0], 1.0, 0.0], [2 * (x[0] - 1), 0.0, 0.25]]) * width
+    np.testing.assert_allclose(dF, analytic_F, atol=1e-5)
+    np.testing.assert_allclose(dG, np.array([[0.0, -1.0, -1.0]]) * width, atol=1e-5)
+
+
+@pytest.mark.parametrize("scalarization", ["epsilon", "weighted_sum"])
+def test_sqp_scalarizations_reach_the_front_of_a_convex_problem(scalarization):
+    problem = Recording()
+    front = SQP(n_points=12, scalarization=scalarization).minimize(problem, np.random.default_rng(2))
+    assert np.all(front.violation <= 1e-9)
+    # Pareto set: x1 in [0, 1] and x2 + x3 = 0.5 (the constraint active); a weakly optimal anchor such as
+    # (0, 0, 0.7) would not be on it
+    np.testing.assert_allclose(front.X[:, 1] + front.X[:, 2], 0.5, atol=1e-3)
+    assert len(front) >= 5
+
+
+# ---------------------------------------------------------------------------------------------- constraints
+class QuarterCircle(MOProblem):
+    """``min (x1, x2)`` s.t. ``x1^2 + x2^2 >= 1`` on ``[0, 2]^2``: the whole front lies on the constraint."""
+
+    def __init__(self):
+        super().__init__(2, 2, 1, [0.0, 0.0], [2.0, 2.0])
+
+    def evaluate(self, X):
+        return X.copy(), (1.0 - (X**2).sum(axis=1))[:, None]
+
+
+@pytest.mark.parametrize("name", PAPER)
+def test_front_on_an_active_constraint_is_feasible_and_on_it(name):
+    for seed in range(3):
+        front = CLASSES[name]().minimize(QuarterCircle(), np.random.default_rng(seed))
+        assert np.all(front.violation <= 0), f"{name} seed {seed}: infeasible members in the front"
+        radius = np.hypot(front.X[:, 0], front.X[:, 1])
+        assert np.median(radius) < 1.05, f"{name} seed {seed}: front is not on the constraint"
+        assert len(front) >= 5
+
+
+@pytest.mark.parametrize("name", PAPER)
+def test_srn_fronts_are_feasible(name):
+    srn = ValidationProblem("srn", n_front_points=300)
+    result = srn.run(MeasuredOptimizer(CLASSES[name](), np.random.default_rng(0)), np.random.default_rng(0))
+    assert result.metrics["n_feasible"] == result.metrics["n_front"] >= 5
+
+
+# ---------------------------------------------------------------------------------------------- quality
+@pytest.mark.parametrize("name", PAPER)
+def test_quality_against_nsga2_quick(name):
+    """Default suite: 3 seeds on ZDT1 and DTLZ2, the factors of docs/validation.md.
+
+    (ZDT3 is left to the full test: SQP's IGD there varies too much between seeds for 3 of them.)
+    """
+    bench = _benchmark_module()
+    for problem in ("zdt1", "dtlz2"):
+        cell = bench.compare(name, problem, range(3))
+        assert cell.ratio <= bench.FACTORS[name], (
+            f"{name} on {problem}: median IGD {cell.igd_mean:.4g} is {cell.ratio:.2f} x NSGA-II's "
+            f"{cell.nsga2_igd_mean:.4g} at {cell.evals:.0f} evaluations (factor {bench.FACTORS[name]})"
+        )
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", PAPER)
+def test_quality_against_nsga2_full(name):
+    """10 seeds on ZDT1, ZDT2, ZDT3 and DTLZ2: the table of docs/validation.md."""
+    bench = _benchmark_module()
+    for problem in bench.PROBLEMS:
+        cell = bench.compare(name, problem, range(10))
+        assert cell.ratio <= bench.FACTORS[name], (
+            f"{name} on {problem}: median IGD {cell.igd_mean:.4g} is {cell.ratio:.2f} x NSGA-II's "
+            f"{cell.nsga2_igd_mean:.4g} at {cell.evals:.0f} evaluations (factor {bench.FACTORS[name]})"
+        )
