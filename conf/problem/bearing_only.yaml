@@ -1,0 +1,50 @@
+# Bearing-only target localization with a biased sensor: the closed loop of Peng et al. (2024), Figure 7.
+# SPEC sections 1-7 (/work/shared/SPEC.md); docs/bearing_only.md lists every reading.
+# Units as in the paper: degrees (angles; turn rates in deg/s), metres, seconds.
+_target_: problems.bearing_only.episode.BearingOnlyProblem
+
+# --- episode (SPEC 1) ---
+duration: 100.0          # s; not stated in the paper, SPEC reading 100 s (1000 steps)
+dt: 0.1                  # s; sampling and control interval (Table 1)
+theta0: 30.0             # deg; initial heading, not stated, SPEC reading (45 heads at the target)
+target_x: 500.0          # m (Table 1)
+target_y: 500.0
+uav_x0: 20.0             # m (Table 1)
+uav_y0: 20.0
+
+# --- decision variables (Table 1) ---
+v_min: 5.0               # m/s
+v_max: 30.0
+omega_min: -15.0         # deg/s
+omega_max: 15.0
+delta: null              # 1/s; null = optimized in [delta_min, delta_max]; a number fixes it (sec. 5.3)
+delta_min: 0.01
+delta_max: 0.2
+
+# --- measurement (SPEC 2) ---
+bias: 3.0                # deg; true bearing bias (Table 1)
+noise_std: 1.0           # deg; not stated, SPEC reading 1 deg
+
+# --- EKF (SPEC 3, sec. 5.1) ---
+estimate_x0: 470.0       # m
+estimate_y0: 470.0
+bias0: 0.0               # deg; SPEC reading: unknown a priori (the paper prints 3 = the true bias) [switch]
+p0_pos_std: 25.0         # m
+p0_bias_std: 0.1         # deg
+q_pos_std: 0.1           # m per step
+q_bias_std: 0.001        # deg per step
+mode: closed             # closed: guidance sees h - b_hat; open: guidance sees the biased h (sec. 5.2)
+ekf_input: raw           # raw: the EKF always sees h (SPEC reading); compensated: literal eq. 50 [switch]
+planner_target: measured # measured: p_U + R_hat [cos a_p, sin a_p] (SPEC); truth (oracle) | estimate [switch]
+
+# --- per-step problem and choice (SPEC 4, 5) ---
+r_safe: 50.0             # m (Table 1)
+r_switch: 300.0          # m (Table 1)
+selection: two_stage     # two_stage (eq. 47) | tcm (sec. 5.3, 5.4) | min_f1 [switch]
+integrator: exact        # exact zero-order-hold arc (SPEC reading) | euler [switch]
+horizon: 1               # steps the step problem predicts, holding the control [switch]
+
+# --- evaluation (SPEC 4, 6, 7) ---
+front_every: 20          # steps between reference-front scorings (0: only at t = 10 s and 50 s); see docs
+front_grid: 401          # reference-front grid points per axis over (V, omega)
+rank_rtol: 4.440892098500626e-16  # numerical rank tolerance relative to s_max (numpy's, 2 eps)

@@ -1,0 +1,435 @@
+"""The closed loop of Peng et al. (2024, Figure 7) as a benchmark problem: ``problem=bearing_only``.
+
+At every control step ``k`` (``t = k dt``):
+
+1. The UAV at ``(p_U,k, theta_k)`` measures ``h_k`` (:mod:`.measurement`).
+2. The planner's geometry is built from the estimate *before* this measurement, ``X_hat_(k-1)``, and ``h_k``
+   (SPEC sec. 3; eq. 50 writes ``b_hat(t-1)``): planner bearing ``alpha_p = h_k - b_hat_(k-1)`` in closed
+   mode, ``alpha_p = h_k`` (biased) in open mode; planner range ``R_hat = |p_hat_(k-1) - p_U|``; target point
+   ``p_tilde = p_U + R_hat [cos alpha_p, sin alpha_p]``. [switch ``planner_target``: ``truth`` uses the true
+   target (oracle), ``estimate`` uses ``p_hat_(k-1)`` directly.]
+3. The EKF (:mod:`.ekf`) predicts and updates with ``h_k`` (raw; [switch ``ekf_input: compensated``] feeds
+   ``h_k - b_hat_(k-1)`` in closed mode, the literal eq. 50), and the posterior CRLB (:mod:`.crlb`) takes the
+   same step at the true target.
+4. A :class:`.step_problem.StepProblem` is built and handed to the optimizer plugin; the returned front is
+   re-evaluated on the step problem (so the choice never trusts a plugin's own objective values) and the
+   control is chosen by :mod:`.selection`.
+5. Every ``front_every`` steps and at t = 10 s and 50 s the reference front (:mod:`.reference_front`) is
+   computed and the optimizer's feasible non-dominated set is scored against it.
+6. ``(V, omega)`` is applied to the true UAV with the configured integrator; delta is recorded.
+
+The trace row of step ``k`` holds the state at ``t_k`` before the control, the control applied at ``k``,
+the measurement ``h_k`` and the estimate *after* the update with ``h_k``. Angles in the trace are degrees.
+Observability (``cond``, ``rank``) and the CBF value and margin are in the true geometry at ``t_k`` with
+the applied speed (and turn rate, delta); ``cbf_margin_planner`` is the margin in the planner's geometry,
+the one the optimizer was constrained by.
+
+Configuration values are in the paper's units: degrees (angles, turn rates in deg/s), metres, seconds.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+
+from harness.api import NullProgress, RunResult
+from harness.checks import require, require_range
+from harness.metrics import front_quality, hypervolume, igd_plus, normalise
+
+from .cbf import barrier, cbf_margin
+from .crlb import PosteriorCRLB
+from .ekf import BearingBiasEKF
+from .geometry import bearing, distance, separation_angle, wrap
+from .kinematics import INTEGRATORS, propagate
+from .measurement import draw_noise, measure_bearing
+from .observability import (
+    DEFAULT_RANK_RTOL,
+    bias_observability_matrix,
+    condition_number,
+    matrix_rank,
+)
+from .reference_front import ReferenceFrontGrid
+from .selection import SELECTIONS, choose
+from .step_problem import StepProblem, StepSettings
+
+MODES = ("open", "closed")
+EKF_INPUTS = ("raw", "compensated")
+PLANNER_TARGETS = ("measured", "truth", "estimate")
+#: times (s) at which the fronts are always scored and stored (paper Fig. 13)
+FRONT_TIMES = (10.0, 50.0)
+FRONT_QUALITY_KEYS = ("gd", "igd", "gd_mean", "igd_mean", "igd_plus", "igd_plus_norm", "hv", "hv_ratio", "hv_raw")
+
+TRACE_COLUMNS = (
+    "t", "x_u", "y_u", "theta", "v", "omega", "delta", "bearing_meas", "x_hat", "y_hat", "b_hat",
+    "pos_err", "bias_err_deg", "range", "separation_angle", "cond", "rank", "cbf_value", "crlb_pos",
+    "n_front", "chosen_by",
+    # beyond the issue's list: what the figures and the tests need
+    "bearing_true", "planner_range", "planner_separation", "cbf_margin", "cbf_margin_planner", "rank_bias",
+    "n_candidates", "infeasible", "gd", "igd",
+)
+
+
+def score_front(obtained: np.ndarray, reference: np.ndarray, hv_margin: float = 0.1) -> dict[str, float]:
+    """:func:`harness.metrics.front_quality` plus IGD+ on normalised objectives and hypervolume in raw units.
+
+    The raw hypervolume's reference point is the reference front's nadir pushed out by ``hv_margin`` of its
+    span (the same point the normalised ``hv`` uses, in raw units).
+    """
+    scores = front_quality(obtained, reference, hv_margin=hv_margin)
+    ideal, nadir = reference.min(axis=0), reference.max(axis=0)
+    scores["igd_plus_norm"] = igd_plus(normalise(obtained, ideal, nadir), normalise(reference, ideal, nadir))
+    scores["hv_raw"] = hypervolume(obtained, nadir + hv_margin * (nadir - ideal))
+    return scores
+
+
+class BearingOnlyProblem:
+    """Bearing-only localization of a stationary target with a biased sensor, one UAV episode per run.
+
+    Every argument is a key of ``conf/problem/bearing_only.yaml``; defaults are the paper's Table 1 and the
+    SPEC's readings. Angles in degrees, turn rates in deg/s, distances in m, times in s.
+
+    Parameters
+    ----------
+    duration : episode length (s); SPEC reading 100 s.
+    dt : sampling and control interval (s).
+    theta0 : initial heading (deg); SPEC reading 30 deg (45 deg heads straight at the target).
+    mode : ``closed`` (guidance sees ``h - b_hat``) or ``open`` (guidance sees the biased ``h``).
+    delta : CBF attenuation rate (1/s); ``None`` optimizes it in ``[delta_min, delta_max]``.
+    selection : ``two_stage`` (min f1 above ``r_switch``, TCM below), ``tcm`` or ``min_f1`` throughout.
+    noise_std : bearing noise standard deviation (deg); SPEC reading 1 deg.
+    bias : true bearing bias (deg).
+    target_x, target_y : target position (m).
+    uav_x0, uav_y0 : initial UAV position (m).
+    v_min, v_max : speed range (m/s).
+    omega_min, omega_max : turn-rate range (deg/s).
+    delta_min, delta_max : range of the optimized delta (1/s).
+    r_safe : minimum safe range (m).
+    r_switch : planner range below which ``two_stage`` switches from min f1 to TCM (m).
+    estimate_x0, estimate_y0 : initial target estimate (m).
+    bias0 : initial bias estimate (deg); SPEC reading 0 (the paper prints 3 deg, the true bias) [switch].
+    p0_pos_std, p0_bias_std : initial estimate standard deviations (m, deg).
+    q_pos_std, q_bias_std : process noise standard deviations per step (m, deg).
+    integrator : ``exact`` (zero-order-hold arc) or ``euler`` [switch].
+    horizon : prediction horizon of the step problem, in control steps, holding the control [switch].
+    ekf_input : ``raw`` (the EKF always sees ``h``) or ``compensated`` (literal eq. 50, closed mode) [switch].
+    planner_target : ``measured`` (SPEC), ``truth`` (oracle) or ``estimate`` [switch].
+    front_every : score the optimizer's front against the reference every this many steps (0: only at
+        t = 10 s and 50 s).
+    front_grid : reference-front grid points per axis over ``(V, omega)``.
+    rank_rtol : relative singular-value tolerance of the numerical rank of the observability matrices.
+    """
+
+    name = "bearing_only"
+
+    def __init__(
+        self,
+        duration: float = 100.0,
+        dt: float = 0.1,
+        theta0: float = 30.0,
+        mode: str = "closed",
+        delta: float | None = None,
+        selection: str = "two_stage",
+        noise_std: float = 1.0,
+        bias: float = 3.0,
+        target_x: float = 500.0,
+        target_y: float = 500.0,
+        uav_x0: float = 20.0,
+        uav_y0: float = 20.0,
+        v_min: float = 5.0,
+        v_max: float = 30.0,
+        omega_min: float = -15.0,
+        omega_max: float = 15.0,
+        delta_min: float = 0.01,
+        delta_max: float = 0.2,
+        r_safe: float = 50.0,
+        r_switch: float = 300.0,
+        estimate_x0: float = 470.0,
+        estimate_y0: float = 470.0,
+        bias0: float = 0.0,
+        p0_pos_std: float = 25.0,
+        p0_bias_std: float = 0.1,
+        q_pos_std: float = 0.1,
+        q_bias_std: float = 0.001,
+        integrator: str = "exact",
+        horizon: int = 1,
+        ekf_input: str = "raw",
+        planner_target: str = "measured",
+        front_every: int = 20,
+        front_grid: int = 401,
+        rank_rtol: float = DEFAULT_RANK_RTOL,
+    ):
+        require(np.isfinite(dt) and dt > 0, "dt", f"must be > 0 s, got {dt}")
+        require(np.isfinite(duration) and duration > 0, "duration", f"must be > 0 s, got {duration}")
+        require(duration >= dt, "duration", f"must be at least one step (dt = {dt} s), got {duration}")
+        require(mode in MODES, "mode", f"must be one of {', '.join(MODES)}, got {mode!r}")
+        require(selection in SELECTIONS, "selection", f"must be one of {', '.join(SELECTIONS)}, got {selection!r}")
+        require(integrator in INTEGRATORS, "integrator", f"must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+        require(ekf_input in EKF_INPUTS, "ekf_input", f"must be one of {', '.join(EKF_INPUTS)}, got {ekf_input!r}")
+        require(
+            planner_target in PLANNER_TARGETS,
+            "planner_target",
+            f"must be one of {', '.join(PLANNER_TARGETS)}, got {planner_target!r}",
+        )
+        require(v_min > 0, "v_min", f"must be > 0 m/s (the CBF and observability need V > 0), got {v_min}")
+        require_range(v_min, v_max, "v_min")
+        require_range(omega_min, omega_max, "omega_min")
+        require(delta_min >= 0, "delta_min", f"must be >= 0 1/s, got {delta_min}")
+        require_range(delta_min, delta_max, "delta_min")
+        require(delta is None or delta > 0, "delta", f"must be null (optimized) or > 0 1/s, got {delta}")
+        require(noise_std > 0, "noise_std", f"must be > 0 deg, got {noise_std}")
+        require(r_safe >= 0, "r_safe", f"must be >= 0 m, got {r_safe}")
+        require(r_switch >= 0, "r_switch", f"must be >= 0 m, got {r_switch}")
+        require(p0_pos_std > 0, "p0_pos_std", f"must be > 0 m, got {p0_pos_std}")
+        require(p0_bias_std > 0, "p0_bias_std", f"must be > 0 deg, got {p0_bias_std}")
+        require(q_pos_std >= 0, "q_pos_std", f"must be >= 0 m, got {q_pos_std}")
+        require(q_bias_std >= 0, "q_bias_std", f"must be >= 0 deg, got {q_bias_std}")
+        require(horizon >= 1, "horizon", f"must be >= 1 step, got {horizon}")
+        require(front_every >= 0, "front_every", f"must be >= 0 steps (0: only at t = 10 s, 50 s), got {front_every}")
+        require(front_grid >= 2, "front_grid", f"must be >= 2 points per axis, got {front_grid}")
+        require(0 < rank_rtol < 1, "rank_rtol", f"must be in (0, 1), got {rank_rtol}")
+        require(
+            (uav_x0, uav_y0) != (target_x, target_y), "uav_x0", "the UAV must not start on the target"
+        )
+
+        self.duration, self.dt = float(duration), float(dt)
+        self.n_steps = int(round(self.duration / self.dt))
+        self.theta0 = float(np.deg2rad(theta0))
+        self.mode, self.selection = mode, selection
+        self.noise_std = float(np.deg2rad(noise_std))
+        self.bias = float(np.deg2rad(bias))
+        self.target = (float(target_x), float(target_y))
+        self.uav0 = (float(uav_x0), float(uav_y0))
+        self.r_safe, self.r_switch = float(r_safe), float(r_switch)
+        self.x0 = np.array([estimate_x0, estimate_y0, np.deg2rad(bias0)], dtype=float)
+        self.P0 = np.diag([p0_pos_std**2, p0_pos_std**2, np.deg2rad(p0_bias_std) ** 2])
+        self.Q = np.diag([q_pos_std**2, q_pos_std**2, np.deg2rad(q_bias_std) ** 2])
+        self.integrator, self.horizon = integrator, int(horizon)
+        self.ekf_input, self.planner_target = ekf_input, planner_target
+        self.front_every, self.front_grid = int(front_every), int(front_grid)
+        self.rank_rtol = float(rank_rtol)
+        self.settings = StepSettings(
+            v_min=float(v_min),
+            v_max=float(v_max),
+            omega_min=float(np.deg2rad(omega_min)),
+            omega_max=float(np.deg2rad(omega_max)),
+            delta_min=float(delta_min),
+            delta_max=float(delta_max),
+            fixed_delta=None if delta is None else float(delta),
+            r_safe=self.r_safe,
+            dt=self.dt,
+            horizon=self.horizon,
+            integrator=integrator,
+        )
+        #: step index -> time (s) of the always-scored fronts (paper Fig. 13) that fall inside the episode
+        self.front_steps_fixed = {int(round(t / self.dt)): t for t in FRONT_TIMES if round(t / self.dt) < self.n_steps}
+        self.scores_fronts = self.front_every > 0 or bool(self.front_steps_fixed)
+        self._grid: ReferenceFrontGrid | None = None
+
+    @property
+    def reference_grid(self) -> ReferenceFrontGrid:
+        """The reference-front grid, built on first use and kept for every episode of this problem."""
+        if self._grid is None:
+            self._grid = ReferenceFrontGrid(self.settings, self.front_grid)
+        return self._grid
+
+    def is_front_step(self, k: int) -> bool:
+        return k in self.front_steps_fixed or (self.front_every > 0 and k % self.front_every == 0)
+
+    def planner_point(self, x_u: float, y_u: float, z: float, prior: np.ndarray) -> tuple[float, float, float]:
+        """The planner's target point and its range ``(x, y, R_hat)`` from the measurement and the prior estimate.
+
+        ``R_hat`` is what the two-stage rule compares with ``r_switch``: the distance to the point the planner
+        steers by (the true range for the ``truth`` oracle).
+        """
+        if self.planner_target == "truth":
+            x_t, y_t = self.target
+            return x_t, y_t, float(np.hypot(x_t - x_u, y_t - y_u))
+        planner_range = float(np.hypot(prior[0] - x_u, prior[1] - y_u))
+        if self.planner_target == "estimate":
+            return float(prior[0]), float(prior[1]), planner_range
+        alpha = z - prior[2] if self.mode == "closed" else z
+        return x_u + planner_range * np.cos(alpha), y_u + planner_range * np.sin(alpha), planner_range
+
+    def run(self, optimizer, rng: np.random.Generator, progress=NullProgress()) -> RunResult:
+        """Fly one episode; ``optimizer`` is the runner's measured wrapper, ``rng`` the problem's own stream."""
+        started = time.perf_counter()
+        n = self.n_steps
+        noise = draw_noise(rng, self.noise_std, n)
+        x_t, y_t = self.target
+        settings = self.settings
+        ekf = BearingBiasEKF(self.x0, self.P0, self.Q, self.noise_std)
+        bound = PosteriorCRLB(self.P0, self.Q, self.noise_std)
+        grid = self.reference_grid if self.scores_fronts else None
+
+        cols = {c: np.full(n, np.nan) for c in TRACE_COLUMNS if c != "chosen_by"}
+        chosen_by = np.empty(n, dtype=object)
+        front_rows: list[pd.DataFrame] = []
+        front_scores: list[dict[str, float]] = []
+        fixed_scores: dict[float, dict[str, float]] = {}
+        seconds = {"ekf": 0.0, "fronts": 0.0}
+        optimizer_before = sum(getattr(optimizer, "call_seconds", []))
+
+        x_u, y_u = self.uav0
+        theta = float(wrap(self.theta0))
+        progress.start(n)
+        try:
+            for k in range(n):
+                alpha_true = float(bearing(x_u, y_u, x_t, y_t))
+                range_true = float(distance(x_u, y_u, x_t, y_t))
+                z = float(measure_bearing(x_u, y_u, x_t, y_t, self.bias, noise[k]))
+                prior = ekf.x.copy()
+                tx, ty, planner_range = self.planner_point(x_u, y_u, z, prior)
+
+                tick = time.perf_counter()
+                ekf_z = float(wrap(z - prior[2])) if (self.ekf_input == "compensated" and self.mode == "closed") else z
+                ekf.step(ekf_z, x_u, y_u)
+                bound.step(x_t, y_t, x_u, y_u)
+                seconds["ekf"] += time.perf_counter() - tick
+
+                problem = StepProblem(settings, x_u, y_u, theta, tx, ty)
+                front = optimizer.minimize(problem)
+                F, G = problem.evaluate(front.X)
+                choice = choose(F, G, planner_range, self.r_switch, self.selection)
+                control = front.X[choice.index]
+                v, omega = float(control[0]), float(control[1])
+                delta = float(control[2]) if settings.fixed_delta is None else settings.fixed_delta
+
+                if grid is not None and self.is_front_step(k):
+                    tick = time.perf_counter()
+                    # the obtained front is the optimizer's feasible non-dominated set, re-evaluated
+                    reference = grid.front(problem)
+                    obtained_X, obtained = front.X[choice.candidates], F[choice.candidates]
+                    if choice.feasible and len(reference):
+                        scores = score_front(obtained, reference.F)
+                        cols["gd"][k], cols["igd"][k] = scores["gd"], scores["igd"]
+                        if self.front_every > 0 and k % self.front_every == 0:
+                            front_scores.append(scores)
+                        if k in self.front_steps_fixed:
+                            fixed_scores[self.front_steps_fixed[k]] = scores
+                    if k in self.front_steps_fixed:
+                        t_front = self.front_steps_fixed[k]
+                        front_rows.append(
+                            _front_table(t_front, "obtained", obtained_X, obtained, choice.feasible, settings)
+                        )
+                        front_rows.append(_front_table(t_front, "reference", reference.X, reference.F, True, settings))
+                    seconds["fronts"] += time.perf_counter() - tick
+
+                separation = float(separation_angle(alpha_true, theta))
+                est = ekf.x
+                pos_err = float(np.hypot(est[0] - x_t, est[1] - y_t))
+                cond = float(condition_number(range_true, separation, v))
+                row = cols  # one preallocated array per column, filled at index k
+                row["t"][k] = k * self.dt
+                row["x_u"][k], row["y_u"][k], row["theta"][k] = x_u, y_u, theta
+                row["v"][k], row["omega"][k], row["delta"][k] = v, omega, delta
+                row["bearing_meas"][k], row["bearing_true"][k] = z, alpha_true
+                row["x_hat"][k], row["y_hat"][k], row["b_hat"][k] = est[0], est[1], est[2]
+                row["pos_err"][k] = pos_err
+                row["bias_err_deg"][k] = np.rad2deg(est[2] - self.bias)
+                row["range"][k], row["separation_angle"][k] = range_true, separation
+                row["cond"][k] = cond
+                row["rank"][k] = 2 if cond * self.rank_rtol < 1.0 else 1  # as observability_rank
+                row["rank_bias"][k] = matrix_rank(
+                    bias_observability_matrix(x_u, y_u, theta, v, omega, x_t, y_t), self.rank_rtol
+                )
+                row["cbf_value"][k] = barrier(range_true, v, separation)
+                row["cbf_margin"][k] = cbf_margin(separation, omega, delta)
+                row["cbf_margin_planner"][k] = problem.margin(omega, delta)
+                row["planner_range"][k], row["planner_separation"][k] = planner_range, problem.separation
+                row["crlb_pos"][k] = bound.position_bound
+                row["n_front"][k], row["n_candidates"][k] = len(front), choice.n_candidates
+                row["infeasible"][k] = not choice.feasible
+                chosen_by[k] = choice.chosen_by
+
+                x_u, y_u, theta = (float(a) for a in propagate(x_u, y_u, theta, v, omega, self.dt, 1, self.integrator))
+                progress.advance(pos_err=pos_err)
+        finally:
+            progress.close()
+
+        trace = pd.DataFrame(cols)
+        trace["chosen_by"] = chosen_by
+        for c in ("theta", "omega", "bearing_meas", "bearing_true", "b_hat", "separation_angle", "planner_separation"):
+            trace[c] = np.rad2deg(trace[c])
+        for c in ("rank", "rank_bias", "n_front", "n_candidates"):
+            trace[c] = trace[c].astype(int)
+        trace["infeasible"] = trace["infeasible"].astype(bool)
+        trace = trace[list(TRACE_COLUMNS)]
+
+        metrics = self._metrics(trace, front_scores, fixed_scores)
+        summary = optimizer.summary() if hasattr(optimizer, "summary") else {}
+        metrics.update(summary)
+        total = time.perf_counter() - started
+        opt_seconds = sum(getattr(optimizer, "call_seconds", [])) - optimizer_before
+        metrics.update(
+            time_episode_s=total,
+            time_optimizer_s=opt_seconds,
+            time_ekf_s=seconds["ekf"],
+            time_fronts_s=seconds["fronts"],
+            time_other_s=total - opt_seconds - seconds["ekf"] - seconds["fronts"],
+        )
+        tables = {"fronts": pd.concat(front_rows, ignore_index=True)} if front_rows else {}
+        return RunResult(metrics=metrics, trace=trace, tables=tables)
+
+    def _metrics(self, trace: pd.DataFrame, front_scores: list[dict], fixed_scores: dict[float, dict]) -> dict:
+        pos_err = trace["pos_err"].to_numpy()
+        bias_err = trace["bias_err_deg"].to_numpy()
+        crlb = trace["crlb_pos"].to_numpy()
+        cond = trace["cond"].to_numpy()
+        crlb_rmse = float(np.sqrt(np.mean(crlb**2)))
+        pos_rmse = float(np.sqrt(np.mean(pos_err**2)))
+        grid = self.reference_grid if self.scores_fronts else None
+        full_rank = trace["rank"].to_numpy() == 2
+        # over the full-rank steps: a singular step's cond is inf, and it is counted in unobservable_steps
+        cond_observable = cond[full_rank] if full_rank.any() else np.array([np.inf])
+        metrics = {
+            "pos_rmse": pos_rmse,
+            "bias_rmse_deg": float(np.sqrt(np.mean(bias_err**2))),
+            "final_pos_err": float(pos_err[-1]),
+            "final_bias_err_deg": float(abs(bias_err[-1])),
+            "crlb_pos_rmse": crlb_rmse,
+            "final_crlb_pos": float(crlb[-1]),
+            "efficiency": pos_rmse / crlb_rmse,
+            "min_range": float(trace["range"].min()),
+            "range_violations": float(np.sum(trace["range"].to_numpy() < self.r_safe)),
+            "cbf_violations": float(np.sum(trace["cbf_margin"].to_numpy() < 0.0)),
+            "infeasible_steps": float(trace["infeasible"].sum()),
+            "cond_median": float(np.median(cond_observable)),
+            "cond_max": float(np.max(cond_observable)),
+            "unobservable_steps": float(np.sum(~full_rank)),
+            "unobservable_bias_steps": float(np.sum(trace["rank_bias"].to_numpy() < 3)),
+            "tcm_steps": float(np.sum(trace["chosen_by"] == "tcm")),
+            "n_steps": float(self.n_steps),
+            "front_steps": float(len(front_scores)),
+            "front_grid_dv": grid.speed_step if grid else float("nan"),
+            "front_grid_domega_deg": float(np.rad2deg(grid.turn_rate_step)) if grid else float("nan"),
+        }
+        for key in FRONT_QUALITY_KEYS:
+            values = [s[key] for s in front_scores]
+            metrics[key] = float(np.mean(values)) if values else float("nan")
+        for t in FRONT_TIMES:
+            scores = fixed_scores.get(t, {})
+            for key in ("gd", "igd", "igd_plus", "hv"):
+                metrics[f"{key}_t{int(t)}"] = float(scores.get(key, np.nan))
+        return metrics
+
+
+def _front_table(
+    t: float, kind: str, X: np.ndarray, F: np.ndarray, feasible: bool, settings: StepSettings
+) -> pd.DataFrame:
+    """Rows of the ``fronts`` table: one per front member; f2 in rad and deg, turn rate in deg/s."""
+    delta = X[:, 2] if X.shape[1] == 3 else np.full(len(X), settings.fixed_delta)
+    return pd.DataFrame(
+        {
+            "t": t,
+            "kind": kind,
+            "f1": F[:, 0],
+            "f2": F[:, 1],
+            "f2_deg": np.rad2deg(F[:, 1]),
+            "v": X[:, 0],
+            "omega": np.rad2deg(X[:, 1]),
+            "delta": delta,
+            "feasible": feasible,
+        }
+    )

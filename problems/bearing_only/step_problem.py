@@ -1,0 +1,135 @@
+"""The per-step multi-objective problem every optimizer plugin sees (paper eq. 32; SPEC sec. 4).
+
+Decision vector ``x = (V, omega, delta)``: speed (m/s), turn rate (rad/s) and CBF attenuation rate (1/s).
+When delta is fixed by the configuration it is not a decision variable and ``x = (V, omega)``.
+
+Given the UAV state ``(p_U, theta)`` and the planner's target point ``p_tilde``:
+
+- the next state ``(p_U', theta')`` comes from :func:`.kinematics.propagate` over ``horizon`` steps holding
+  ``(V, omega)`` (SPEC: horizon 1 by default, a [switch]);
+- ``f1 = R' - R_safe`` (m) and ``f2 = | |lambda'| - pi/2 |`` (rad), both relative to ``p_tilde``; SPEC reading:
+  the printed ``abs(lambda) - pi/2`` would drive lambda to 0, the unobservable case;
+- ``G1 = omega sin(2 lambda) - delta sin^2(lambda)`` (the CBF of :mod:`.cbf` at the current state) and
+  ``G2 = R_safe - R'`` (m); ``G <= 0`` is feasible.
+
+A :class:`StepSettings` is validated once per episode; each step's :class:`StepProblem` only copies its
+fields, so building one per step costs next to nothing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from harness.api import MOProblem
+
+from .cbf import cbf_margin
+from .geometry import wrap
+from .kinematics import INTEGRATORS, propagate, unit_speed_step
+
+
+@dataclass(frozen=True)
+class StepSettings:
+    """What does not change between steps: bounds (SI units, rad), safe range, integrator and horizon."""
+
+    v_min: float
+    v_max: float
+    omega_min: float
+    omega_max: float
+    delta_min: float
+    delta_max: float
+    fixed_delta: float | None
+    r_safe: float
+    dt: float
+    horizon: int = 1
+    integrator: str = "exact"
+
+    def __post_init__(self):
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
+        if self.fixed_delta is None:
+            xl, xu = [self.v_min, self.omega_min, self.delta_min], [self.v_max, self.omega_max, self.delta_max]
+        else:
+            xl, xu = [self.v_min, self.omega_min], [self.v_max, self.omega_max]
+        # MOProblem validates sizes and bounds once, here
+        template = _Bounds(len(xl), xl, xu)
+        object.__setattr__(self, "xl", template.xl)
+        object.__setattr__(self, "xu", template.xu)
+
+    @property
+    def n_var(self) -> int:
+        return 3 if self.fixed_delta is None else 2
+
+    @property
+    def front_delta(self) -> float:
+        """The delta at which the reference front is exact: the largest allowed, or the fixed value."""
+        return self.delta_max if self.fixed_delta is None else self.fixed_delta
+
+
+class _Bounds(MOProblem):
+    def __init__(self, n_var, xl, xu):
+        super().__init__(n_var, 2, 2, xl, xu)
+
+    def evaluate(self, X):  # pragma: no cover - never evaluated
+        raise NotImplementedError
+
+
+class StepProblem(MOProblem):
+    """One control step's problem at UAV state ``(x, y, theta)`` toward the planner's target point.
+
+    ``separation`` (rad) and ``range`` (m) are the current ones relative to that point.
+    """
+
+    n_obj = 2
+    n_ieq = 2
+
+    def __init__(self, settings: StepSettings, x: float, y: float, theta: float, target_x: float, target_y: float):
+        # bounds were validated in StepSettings; MOProblem.__init__ is skipped on purpose (hot path)
+        self.settings = settings
+        self.n_var = settings.n_var
+        self.xl, self.xu = settings.xl, settings.xu
+        self.x, self.y, self.theta = float(x), float(y), float(theta)
+        self.target_x, self.target_y = float(target_x), float(target_y)
+        self.range = float(np.hypot(target_x - x, target_y - y))
+        self.bearing = float(np.arctan2(target_y - y, target_x - x))
+        self.separation = float(wrap(self.bearing - theta))
+        self._sin2_sep = float(np.sin(2.0 * self.separation))
+        self._sin_sq_sep = float(np.sin(self.separation) ** 2)
+        self._cos_theta, self._sin_theta = float(np.cos(theta)), float(np.sin(theta))
+
+    def next_state(self, X: np.ndarray):
+        """Predicted ``(x', y', theta')`` of each row of ``X``."""
+        s = self.settings
+        return propagate(self.x, self.y, self.theta, X[:, 0], X[:, 1], s.dt, s.horizon, s.integrator)
+
+    def objectives(self, speed, turn_rate, delta):
+        """``(f1, f2, G1, G2)`` of controls given as broadcastable arrays (the grid passes an outer product)."""
+        s = self.settings
+        d_x, d_y, cos1, sin1 = unit_speed_step(
+            self._cos_theta, self._sin_theta, turn_rate, s.dt, s.horizon, s.integrator
+        )
+        # r' = r - V d in the frame of the next heading: along = R' cos(lambda'), across = R' sin(lambda');
+        # the terms that depend on the turn rate only are formed before V multiplies in
+        r_x, r_y = self.target_x - self.x, self.target_y - self.y
+        along = (r_x * cos1 + r_y * sin1) - speed * (d_x * cos1 + d_y * sin1)
+        across = (r_y * cos1 - r_x * sin1) - speed * (d_y * cos1 - d_x * sin1)
+        range1 = np.hypot(along, across)
+        # ||lambda'| - pi/2| = atan2(|cos lambda'|, |sin lambda'|): exact, no angle wrapping needed
+        f2 = np.arctan2(np.abs(along), np.abs(across))
+        g1 = turn_rate * self._sin2_sep - delta * self._sin_sq_sep
+        return range1 - s.r_safe, f2, g1, s.r_safe - range1
+
+    def evaluate(self, X):
+        X = np.asarray(X, dtype=float)
+        delta = X[:, 2] if self.settings.fixed_delta is None else self.settings.fixed_delta
+        f1, f2, g1, g2 = self.objectives(X[:, 0], X[:, 1], delta)
+        F = np.empty((len(X), 2))
+        F[:, 0], F[:, 1] = f1, f2
+        G = np.empty((len(X), 2))
+        G[:, 0], G[:, 1] = g1, g2
+        return F, G
+
+    def margin(self, turn_rate: float, delta: float) -> float:
+        """CBF margin (>= 0 feasible) of a control in this problem's (the planner's) geometry."""
+        return float(cbf_margin(self.separation, turn_rate, delta))
