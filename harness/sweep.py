@@ -39,13 +39,16 @@ class SweepSummary(Callback):
         )
         if records:
             settings = config.report
-            written = report.write_summary(
-                records, sweep_dir, by=list(settings.by) if settings.by else None,
-                metrics=list(settings.metrics) if settings.metrics else None,
-                control=None if settings.control is None else str(settings.control),
-                paper=settings.paper_table or False,
-            )
-            print("summary: " + ", ".join(str(p) for p in written), flush=True)
+            try:
+                written = report.write_summary(
+                    records, sweep_dir, by=list(settings.by) if settings.by else None,
+                    metrics=list(settings.metrics) if settings.metrics else None,
+                    control=None if settings.control is None else str(settings.control),
+                    paper=settings.paper_table or False,
+                )
+                print("summary: " + ", ".join(str(p) for p in written), flush=True)
+            except (KeyError, ValueError) as err:  # a table setting that does not fit these records
+                print(f"warning: no summary table: {err.args[0] if err.args else err}", file=sys.stderr, flush=True)
         if failed:
             names = ", ".join(f"{Path(r['path']).name} ({r['error']})" for r in failed)
             print(f"failed jobs: {names}", file=sys.stderr, flush=True)

@@ -1,0 +1,165 @@
+"""``REPRODUCTION.md``: per experiment, the paper's numbers beside ours, the claims judged, the figures.
+
+Everything is read back from the sweep directories written by :mod:`harness.reproduce`; tables come from
+:mod:`harness.report` with the preset's own settings (group key, metrics, control, paper table).
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from harness import report
+from harness.records import read_records, records_table
+
+EXPERIMENT_DIR = Path(__file__).resolve().parent.parent / "conf" / "experiment"
+
+#: which sweep directory an experiment reads (table6 is reported from table5's sweep)
+SWEEP_OF = {"table6": "table5"}
+
+TITLES = {
+    "table2": "Table 2: open-loop vs closed-loop bias compensation",
+    "table3": "Table 3: fixed CBF rate delta (TCM selection)",
+    "fig11": "Figure 11: initial heading theta0 (TCM selection)",
+    "table5": "Table 5: optimizer comparison, localization error",
+    "table6": "Table 6: optimizer comparison, front quality (GD, IGD)",
+}
+
+#: the SPEC readings that decide each experiment's outcome
+READINGS = {
+    "table2": "The EKF always runs on the raw bearing; the modes differ only in the bearing the planner sees "
+    "(closed: h - b_hat, open: h). The paper's literal eq. 50 input double-counts the bias "
+    "(switch `problem.ekf_input=compensated`). Initial bias estimate 0 (the paper prints the true 3 deg).",
+    "table3": "delta enters only the CBF constraint and only loosens it; a fixed delta removes it from the search. "
+    "TCM (CRITIC + TOPSIS) selection at every step, as in the paper's sec. 5.3.",
+    "fig11": "lambda = wrap(alpha - theta); positive lambda and positive turn rate mean a counter-clockwise orbit. "
+    "At 45 deg the UAV starts pointing at the target (lambda = 0).",
+    "table5": "Every optimizer gets the same per-step problem, budget (100 x 10 evaluations, fresh random start "
+    "each step), decision rule and measurement noise (paired seeds). The exact zero-order-hold step gives a "
+    "one-step Pareto front of many points; under Euler (`problem.integrator=euler`) it collapses to one point.",
+    "table6": "GD and IGD in the paper's form, sqrt(sum d^2)/n, against a dense-grid reference front of the "
+    "step problem (exact: delta at its maximum), averaged over the steps where fronts are scored.",
+}
+
+
+def preset_report_settings(name: str) -> dict:
+    """The ``report`` block of ``conf/experiment/<name>.yaml``, with the presets it extends merged in."""
+    config = OmegaConf.load(EXPERIMENT_DIR / f"{name}.yaml")
+    merged = OmegaConf.create({})
+    for parent in config.get("defaults", []) or []:
+        if isinstance(parent, str) and (EXPERIMENT_DIR / f"{parent}.yaml").exists():
+            merged = OmegaConf.merge(merged, {"report": preset_report_settings(parent)})
+    merged = OmegaConf.merge(merged, {"report": config.get("report", {})})
+    return OmegaConf.to_container(merged.report)
+
+
+def _cell(mean: float, std: float, mark: str = "") -> str:
+    if not np.isfinite(mean):
+        return "--"
+    return f"{mean:.3g} ({std:.3g}){' ' + mark if mark else ''}"
+
+
+def markdown_table(summary: pd.DataFrame, key: str, metrics: list[str]) -> str:
+    with_paper = [
+        m for m in metrics
+        if "paper_mean" in summary.columns and summary.loc[summary["metric"] == m, "paper_mean"].notna().any()
+    ]
+    header = [key] + [f"{m} ours" for m in metrics] + [f"{m} paper" for m in with_paper]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for arm, rows in summary.groupby(key, sort=False):
+        rows = rows.set_index("metric")
+        ours = [
+            _cell(rows.at[m, "mean"], rows.at[m, "std"], str(rows.at[m, "mark"] or "") if "mark" in rows else "")
+            if m in rows.index else "--"
+            for m in metrics
+        ]
+        paper = [_cell(rows.at[m, "paper_mean"], rows.at[m, "paper_std"]) if m in rows.index else "--" for m in with_paper]
+        lines.append("| " + " | ".join([str(arm), *ours, *paper]) + " |")
+    return "\n".join(lines)
+
+
+def experiment_section(name: str, out: Path, figures_dir: Path) -> tuple[str, list]:
+    from problems.bearing_only.claims import experiment_claims
+
+    sweep_dir = out / SWEEP_OF.get(name, name)
+    records = read_records(sweep_dir) if sweep_dir.exists() else []
+    lines = [f"## {TITLES[name]}", ""]
+    if not records:
+        return "\n".join(lines + [f"No records under `{sweep_dir}`.", ""]), []
+    settings = preset_report_settings(name)
+    by, metrics = settings["by"], settings["metrics"]
+    control = None if settings.get("control") is None else str(settings["control"])
+    summary = report.build_summary(records, by, metrics, control=control, paper=settings.get("paper_table") or False)
+    report.write_summary(records, sweep_dir, by, metrics, control=control, paper=settings.get("paper_table") or False)
+    table = records_table(records)
+    ok = table[table["status"] == "ok"]
+    failed = len(table) - len(ok)
+    arms = ", ".join(f"{arm}: {n}" for arm, n in ok.groupby(by[-1], sort=False).size().items())
+    lines += [f"Runs (ok, per arm): {arms}" + (f"; {failed} failed" if failed else "") + f". Sweep: `{sweep_dir.name}/`.", ""]
+    lines += [markdown_table(summary, by[-1], metrics), ""]
+    lines += [
+        "Cells: mean (std) over runs; against the control "
+        f"`{control or 'first arm'}`: `+` significantly better, `-` significantly worse, `=` no significant "
+        "difference (Wilcoxon signed-rank on seed-paired runs, Holm-corrected, alpha 0.05).", "",
+    ]
+    claims = experiment_claims(name, ok)
+    lines += ["Claims:", ""] + [f"- **{c.verdict}**: {c.statement}. {c.evidence}." for c in claims] + [""]
+    lines += [f"Readings that matter here: {READINGS[name]}", ""]
+    for figure in _figures(sweep_dir, figures_dir, name):
+        lines += [f"![{figure.stem}]({figure.relative_to(out) if figure.is_relative_to(out) else figure})", ""]
+    return "\n".join(lines), claims
+
+
+def _figures(sweep_dir: Path, figures_dir: Path, name: str) -> list[Path]:
+    from harness import plot
+
+    if not hasattr(plot, "plot_sweep") or name == "table6":
+        return []
+    target = figures_dir / name
+    target.mkdir(parents=True, exist_ok=True)
+    return [Path(p) for p in plot.plot_sweep(sweep_dir, target) if str(p).endswith(".png")]
+
+
+def write_reproduction(out: Path, names: list[str], timings: dict[str, float], settings: dict) -> Path:
+    figures_dir = out / "figures"
+    names = list(names) + (["table6"] if "table5" in names and "table6" not in names else [])
+    sections, all_claims = [], []
+    for name in names:
+        text, claims = experiment_section(name, out, figures_dir)
+        sections.append(text)
+        all_claims += claims
+    total = sum(timings.values())
+    header = [
+        "# Reproduction of Peng et al. (2024), Biomimetics 9(9) 510",
+        "",
+        "Made by `python -m harness.reproduce" + (" --smoke" if settings["smoke"] else "") + "`: "
+        f"{settings['seeds']} seeds per arm (NSGA-II: {settings['nsga2_seeds']}), overrides {settings['extra'] or 'none'}, "
+        f"{settings['jobs']} parallel jobs on {settings['machine']}"
+        + (f"; the sweeps took {total / 60:.1f} min ({', '.join(f'{k} {v / 60:.1f}' for k, v in timings.items())})." if timings else "."),
+        "",
+        "| claim | verdict |",
+        "|---|---|",
+        *[f"| {c.experiment}: {c.statement} | {c.verdict} |" for c in all_claims],
+        "",
+    ]
+    path = out / "REPRODUCTION.md"
+    path.write_text("\n".join(header + sections), encoding="utf-8")
+    return path
+
+
+def publish(out: Path, repo: Path) -> Path:
+    """Copy ``REPRODUCTION.md`` to ``repo`` and its PNG figures to ``repo/docs/figures``, fixing the links."""
+    target_figures = repo / "docs" / "figures"
+    target_figures.mkdir(parents=True, exist_ok=True)
+    text = (out / "REPRODUCTION.md").read_text(encoding="utf-8")
+    for png in sorted((out / "figures").rglob("*.png")):
+        name = f"{png.parent.name}-{png.name}"
+        shutil.copy2(png, target_figures / name)
+        text = text.replace(str(png.relative_to(out)), f"docs/figures/{name}")
+    destination = repo / "REPRODUCTION.md"
+    destination.write_text(text, encoding="utf-8")
+    return destination
