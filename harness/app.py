@@ -41,7 +41,7 @@ def _job_line(record: dict, spec: JobSpec, skipped: bool = False) -> str:
 
 
 def _key_metrics(metrics: dict) -> list[str]:
-    preferred = ("pos_rmse", "bias_rmse_deg", "igd", "igd_mean", "hv", "optimizer_ms_median")
+    preferred = ("pos_rmse", "bias_rmse_deg", "efficiency", "igd", "hv", "optimizer_ms_median")
     return [k for k in preferred if isinstance(metrics.get(k), (int, float))][:4]
 
 
