@@ -19,7 +19,9 @@ from harness.records import read_records, records_table
 EXPERIMENT_DIR = Path(__file__).resolve().parent.parent / "conf" / "experiment"
 
 #: which sweep directory an experiment reads (table6 is reported from table5's sweep)
-SWEEP_OF = {"table6": "table5"}
+SWEEP_OF = {"table6": "table5", "table6_horizon50": "table5_horizon50"}
+#: which preset's report settings and claims an experiment uses
+PRESET_OF = {"table5_horizon50": "table5", "table6_horizon50": "table6"}
 
 TITLES = {
     "table2": "Table 2: open-loop vs closed-loop bias compensation",
@@ -27,6 +29,8 @@ TITLES = {
     "fig11": "Figure 11: initial heading theta0 (TCM selection)",
     "table5": "Table 5: optimizer comparison, localization error",
     "table6": "Table 6: optimizer comparison, front quality (GD, IGD)",
+    "table5_horizon50": "Variant: Table 5 with a 5 s planning horizon (`problem.horizon=50`)",
+    "table6_horizon50": "Variant: Table 6 with a 5 s planning horizon (`problem.horizon=50`)",
 }
 
 #: the SPEC readings that decide each experiment's outcome
@@ -43,6 +47,10 @@ READINGS = {
     "one-step Pareto front of many points; under Euler (`problem.integrator=euler`) it collapses to one point.",
     "table6": "GD and IGD in the paper's form, sqrt(sum d^2)/n, against a dense-grid reference front of the "
     "step problem (exact: delta at its maximum), averaged over the steps where fronts are scored.",
+    "table5_horizon50": "The SPEC's default horizon is one 0.1 s step, under which f1 barely varies across the "
+    "front and TCM all but minimises f2: the UAV circles far outside R_safe. Predicting 50 steps ahead "
+    "(holding the control) restores the approach, spiral and orbit at R_safe of the paper's Figure 8.",
+    "table6_horizon50": "As table6, on the 50-step problem.",
 }
 
 
@@ -86,11 +94,12 @@ def experiment_section(name: str, out: Path, figures_dir: Path) -> tuple[str, li
     from problems.bearing_only.claims import experiment_claims
 
     sweep_dir = out / SWEEP_OF.get(name, name)
+    preset = PRESET_OF.get(name, name)
     records = read_records(sweep_dir) if sweep_dir.exists() else []
     lines = [f"## {TITLES[name]}", ""]
     if not records:
         return "\n".join(lines + [f"No records under `{sweep_dir}`.", ""]), []
-    settings = preset_report_settings(name)
+    settings = preset_report_settings(preset)
     by, metrics = settings["by"], settings["metrics"]
     control = None if settings.get("control") is None else str(settings["control"])
     summary = report.build_summary(records, by, metrics, control=control, paper=settings.get("paper_table") or False)
@@ -106,7 +115,7 @@ def experiment_section(name: str, out: Path, figures_dir: Path) -> tuple[str, li
         f"`{control or 'first arm'}`: `+` significantly better, `-` significantly worse, `=` no significant "
         "difference (Wilcoxon signed-rank on seed-paired runs, Holm-corrected, alpha 0.05).", "",
     ]
-    claims = experiment_claims(name, ok)
+    claims = experiment_claims(preset, ok)
     lines += ["Claims:", ""] + [f"- **{c.verdict}**: {c.statement}. {c.evidence}." for c in claims] + [""]
     lines += [f"Readings that matter here: {READINGS[name]}", ""]
     for figure in _figures(sweep_dir, figures_dir, name):
@@ -117,7 +126,7 @@ def experiment_section(name: str, out: Path, figures_dir: Path) -> tuple[str, li
 def _figures(sweep_dir: Path, figures_dir: Path, name: str) -> list[Path]:
     from harness import plot
 
-    if not hasattr(plot, "plot_sweep") or name == "table6":
+    if not hasattr(plot, "plot_sweep") or name.startswith("table6"):
         return []
     target = figures_dir / name
     target.mkdir(parents=True, exist_ok=True)
@@ -126,24 +135,28 @@ def _figures(sweep_dir: Path, figures_dir: Path, name: str) -> list[Path]:
 
 def write_reproduction(out: Path, names: list[str], timings: dict[str, float], settings: dict) -> Path:
     figures_dir = out / "figures"
-    names = list(names) + (["table6"] if "table5" in names and "table6" not in names else [])
+    names = list(names)
+    for table5, table6 in (("table5", "table6"), ("table5_horizon50", "table6_horizon50")):
+        if table5 in names and table6 not in names:
+            names.insert(names.index(table5) + 1, table6)
     sections, all_claims = [], []
     for name in names:
         text, claims = experiment_section(name, out, figures_dir)
         sections.append(text)
-        all_claims += claims
+        all_claims += [(name, c) for c in claims]
     total = sum(timings.values())
     header = [
         "# Reproduction of Peng et al. (2024), Biomimetics 9(9) 510",
         "",
         "Made by `python -m harness.reproduce" + (" --smoke" if settings["smoke"] else "") + "`: "
-        f"{settings['seeds']} seeds per arm (NSGA-II: {settings['nsga2_seeds']}), overrides {settings['extra'] or 'none'}, "
+        f"{settings['seeds']} seeds per arm (NSGA-II: {settings['nsga2_seeds']}; horizon variant: "
+        f"{settings['variant_seeds']}), overrides {settings['extra'] or 'none'}, "
         f"{settings['jobs']} parallel jobs on {settings['machine']}"
         + (f"; the sweeps took {total / 60:.1f} min ({', '.join(f'{k} {v / 60:.1f}' for k, v in timings.items())})." if timings else "."),
         "",
         "| claim | verdict |",
         "|---|---|",
-        *[f"| {c.experiment}: {c.statement} | {c.verdict} |" for c in all_claims],
+        *[f"| {e}: {c.statement} | {c.verdict} |" for e, c in all_claims],
         "",
     ]
     path = out / "REPRODUCTION.md"
