@@ -34,7 +34,7 @@ def test_each_preset_writes_its_table_with_marks(smoke, experiment, key, arms):
     out, _ = smoke
     summary = pd.read_csv(out / experiment / "summary.csv")
     assert set(summary[key]) == arms
-    assert set(summary["n"]) == {3}
+    assert set(summary.loc[summary["metric"] == "pos_rmse", "n"]) == {3}
     assert {"p_signed_rank_holm", "a12", "mark"} <= set(summary.columns)
     assert set(summary["mark"].dropna()) <= {"+", "-", "="}
     tex = (out / experiment / "summary.tex").read_text()

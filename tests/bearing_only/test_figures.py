@@ -33,3 +33,34 @@ def test_problem_name_from_the_record_forms(tmp_path):
     (tmp_path / "record.json").write_text(json.dumps({"problem": "zdt1"}))
     with pytest.raises(SystemExit, match="no figures for problem 'zdt1'"):
         plot.plot_run(tmp_path)
+
+
+def test_heatmap_values_are_one_over_the_condition_number():
+    from problems.bearing_only.figures import inverse_condition
+    from problems.bearing_only.observability import condition_number, observability_matrix
+
+    rv = np.array([0.3, 1.0, 2.5, 40.0])
+    lam = np.array([-120.0, 10.0, 90.0, 45.0])
+    c = inverse_condition(rv, lam)
+    assert np.allclose(c, 1.0 / condition_number(rv, np.deg2rad(lam), 1.0))
+    # the same from the matrix itself, at a range and speed with that ratio (cond depends on R/V only)
+    for ratio, separation in zip(rv, lam):
+        speed, heading = 12.0, 0.4
+        matrix = observability_matrix(ratio * speed, heading + np.deg2rad(separation), heading, speed)
+        singular = np.linalg.svd(matrix, compute_uv=False)
+        assert np.isclose(inverse_condition(ratio, separation), singular[1] / singular[0], rtol=1e-9)
+    assert inverse_condition(1.0, 90.0) == pytest.approx(1.0)
+    assert inverse_condition(1.0, -90.0) == pytest.approx(1.0)
+    assert np.allclose(inverse_condition(rv, 90.0), np.minimum(rv, 1.0 / rv))  # lambda = 90 deg: min(R/V, V/R)
+    assert np.allclose(inverse_condition(rv, 30.0), inverse_condition(1.0 / rv, 30.0))  # symmetric in R/V <-> V/R
+    assert inverse_condition(2.0, 0.0) == 0.0 and inverse_condition(2.0, 180.0) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_heatmap_is_written(tmp_path):
+    from problems.bearing_only.figures import draw_heatmap
+
+    paths = draw_heatmap(tmp_path, n=101)
+    assert [p.name for p in paths] == ["fig4_heatmap.png", "fig4_heatmap.pdf"]
+    import matplotlib.image
+
+    assert np.std(matplotlib.image.imread(paths[0])) > 0.05

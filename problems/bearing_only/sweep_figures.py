@@ -1,0 +1,429 @@
+"""Figures of a bearing-only sweep: the runs of each arm (a config value, e.g. an optimizer or theta0) over seeds.
+
+Drawn by ``python -m harness.plot SWEEP_DIR`` (:func:`harness.plot.plot_sweep` decides the arms) from each
+run's ``trace.csv`` and ``fronts.csv``; every figure is a PNG and a PDF:
+
+- ``sweep_errors``: localization error and bias error against time (paper Fig. 12);
+- ``sweep_trajectories``: trajectories, one panel per arm plus one with every arm (Fig. 10a, 11a);
+- ``sweep_separation``: separation angle against time (Fig. 11b);
+- ``sweep_range_cond``: range and cond(O) against time (Fig. 10b, 10d);
+- ``sweep_fronts``: obtained and reference fronts at t = 10 s and 50 s over the runs (Fig. 13);
+- ``sweep_boxplots``: per-run metrics per arm.
+
+Time series show the mean over an arm's runs (line) and the 25-75 % quantile band. A run without a trace or
+fronts table (a failed run, an episode shorter than 10 s) is left out of that figure only; a figure with no data
+is not written. :func:`draw_boxplots_only` is problem-agnostic (records' metrics only); it serves sweeps of
+other problems (the validation problems have no traces).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from .figures import _problem_value  # noqa: E402
+
+#: box-plot metrics, in this order, whichever the records have (plus the sweep's ``report.metrics``)
+BOX_METRICS = ("pos_rmse", "bias_rmse_deg", "final_pos_err", "gd", "igd", "igd_plus", "hv", "optimizer_ms_median")
+METRIC_UNITS = {
+    "pos_rmse": "m", "bias_rmse_deg": "deg", "final_pos_err": "m", "final_bias_err_deg": "deg",
+    "optimizer_ms_median": "ms", "optimizer_ms_p95": "ms", "min_range": "m", "crlb_pos_rmse": "m",
+}
+TRACE_COLUMNS = ("t", "x_u", "y_u", "pos_err", "bias_err_deg", "separation_angle", "range", "cond")
+#: trajectories drawn per arm (the lowest seeds)
+TRAJECTORIES_PER_ARM = 5
+#: front-point markers, one per arm (in turn)
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "<", ">", "*")
+#: fronts.csv holds t = 10 s and 50 s; more times than this are cut (the first ones are kept)
+MAX_FRONT_TIMES = 4
+BAND = (0.25, 0.75)
+BAND_TEXT = "line: mean over runs\nband: 25-75 % quantiles"
+DPI = 110
+
+
+# --- data -----------------------------------------------------------------------------------------------
+
+
+def _read_csv(path: Path, columns=None) -> pd.DataFrame | None:
+    """A run's table, or ``None`` when it is missing or unreadable; only ``columns`` that exist are kept."""
+    try:
+        table = pd.read_csv(path, usecols=(lambda c: c in columns) if columns else None)
+    except (OSError, ValueError, pd.errors.ParserError):
+        return None
+    return table if len(table) else None
+
+
+class Run:
+    """One ok run of an arm: its record and, read once, its trace and fronts table (``None`` if absent)."""
+
+    def __init__(self, record: dict):
+        self.record = record
+        self.path = Path(record.get("path", "."))
+        self.seed = record.get("seed")
+        self.trace = _read_csv(self.path / "trace.csv", TRACE_COLUMNS)
+        self.fronts = _read_csv(self.path / "fronts.csv", ("t", "kind", "f1", "f2", "f2_deg"))
+
+    def has(self, *columns: str) -> bool:
+        return self.trace is not None and all(c in self.trace.columns for c in columns)
+
+
+def _numeric(series: pd.Series) -> pd.Series:
+    return pd.to_numeric(series, errors="coerce").replace([np.inf, -np.inf], np.nan)
+
+
+def time_band(traces: list[pd.DataFrame], column: str, log: bool = False) -> pd.DataFrame:
+    """Per time: the mean over the traces (the geometric mean when ``log``), the quantile band and ``n``."""
+    data = pd.concat(
+        [pd.DataFrame({"t": trace["t"].round(6), "value": _numeric(trace[column])}) for trace in traces],
+        ignore_index=True,
+    ).dropna()
+    if log:
+        data = data[data["value"] > 0]
+    grouped = data.groupby("t")["value"]
+    centre = np.exp(np.log(data["value"]).groupby(data["t"]).mean()) if log else grouped.mean()
+    return pd.DataFrame(
+        {"mean": centre, "lo": grouped.quantile(BAND[0]), "hi": grouped.quantile(BAND[1]), "n": grouped.count()}
+    ).reset_index()
+
+
+def _colors(arms: list[tuple[str, list]]) -> list:
+    if len(arms) <= 10:
+        return [f"C{i}" for i in range(len(arms))]
+    cmap = plt.get_cmap("viridis")
+    return [cmap(i / (len(arms) - 1)) for i in range(len(arms))]
+
+
+def _numeric_arms(settings: dict, arms) -> bool:
+    """Whether the arms are the values of one numeric key (then they get a sequential colour map)."""
+    keys = settings.get("keys") or []
+    if len(keys) != 1 or len(arms) < 3:
+        return False
+    try:
+        [float(label.rsplit("=", 1)[-1]) for label, _ in arms]
+    except ValueError:
+        return False
+    return True
+
+
+def _arm_colors(arms, settings) -> list:
+    if _numeric_arms(settings, arms):
+        cmap = plt.get_cmap("viridis")
+        return [cmap(0.9 * i / (len(arms) - 1)) for i in range(len(arms))]
+    return _colors(arms)
+
+
+def _save(fig, out_dir: Path, name: str) -> list[Path]:
+    paths = [out_dir / f"{name}.png", out_dir / f"{name}.pdf"]
+    fig.savefig(paths[0], dpi=DPI)
+    fig.savefig(paths[1], dpi=150)
+    plt.close(fig)
+    return paths
+
+
+def _title(settings: dict, what: str, arms) -> str:
+    keys = settings.get("keys") or []
+    runs = sum(len(r) for _, r in arms)
+    failed = settings.get("failed") or 0
+    by = f"arms by {', '.join(keys)}" if keys else "one arm"
+    tail = f" ({failed} failed)" if failed else ""
+    return f"{what}\nsweep {settings.get('sweep', '')}, {by}, {runs} ok runs{tail}"
+
+
+# --- time series (Fig. 12, 11b, 10b/d) ------------------------------------------------------------------
+
+
+def _legend(fig, ax) -> None:
+    """The arms' legend outside the panels, on the right."""
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside right upper", fontsize=8, title=BAND_TEXT,
+               title_fontsize=8)
+
+
+def _band_panel(ax, arms, colors, column: str, log: bool = False) -> bool:
+    drawn = False
+    for (label, runs), color in zip(arms, colors):
+        traces = [run.trace for run in runs if run.has("t", column)]
+        if not traces:
+            continue
+        band = time_band(traces, column, log)
+        if band.empty:
+            continue
+        ax.fill_between(band["t"], band["lo"], band["hi"], color=color, alpha=0.2, lw=0)
+        ax.plot(band["t"], band["mean"], color=color, lw=0.9 if log else 1.3, label=f"{label} (n={len(traces)})")
+        drawn = True
+    if log and drawn:
+        ax.set_yscale("log")
+    ax.grid(alpha=0.3)
+    ax.set_xlabel("t (s)")
+    return drawn
+
+
+def draw_errors(arms, colors, out_dir: Path, settings: dict) -> list[Path]:
+    """Fig. 12: (a) localization error, (b) bias error, mean and band per arm."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12.5, 4.2), layout="constrained")
+    drawn_a = _band_panel(a, arms, colors, "pos_err")
+    drawn_b = _band_panel(b, arms, colors, "bias_err_deg")
+    if not (drawn_a or drawn_b):
+        plt.close(fig)
+        return []
+    a.set(ylabel="|p_hat - p_T| (m)", title="(a) localization error")
+    b.axhline(0, color="0.5", lw=0.8)
+    b.set(ylabel="b_hat - b (deg)", title="(b) bias estimation error")
+    _legend(fig, a)
+    fig.suptitle(_title(settings, "Estimation errors (Fig. 12)", arms), fontsize=10)
+    return _save(fig, out_dir, "sweep_errors")
+
+
+def draw_separation(arms, colors, out_dir: Path, settings: dict) -> list[Path]:
+    """Fig. 11b: the true separation angle lambda, mean and band per arm."""
+    fig, ax = plt.subplots(figsize=(9, 4.2), layout="constrained")
+    if not _band_panel(ax, arms, colors, "separation_angle"):
+        plt.close(fig)
+        return []
+    for level in (90, -90):
+        ax.axhline(level, color="0.5", lw=0.8, ls="--")
+    ax.set(ylabel="lambda (deg)", title="separation angle lambda = alpha - theta (true)", ylim=(-185, 185),
+           yticks=[-180, -90, 0, 90, 180])
+    _legend(fig, ax)
+    fig.suptitle(_title(settings, "Separation angle (Fig. 11b)", arms), fontsize=10)
+    return _save(fig, out_dir, "sweep_separation")
+
+
+def draw_range_cond(arms, colors, out_dir: Path, settings: dict, r_safe: float, r_switch: float) -> list[Path]:
+    """Fig. 10b and 10d: range and cond(O) per arm (cond: geometric mean, singular steps left out)."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12.5, 4.2), layout="constrained")
+    drawn_a = _band_panel(a, arms, colors, "range")
+    drawn_b = _band_panel(b, arms, colors, "cond", log=True)
+    if not (drawn_a or drawn_b):
+        plt.close(fig)
+        return []
+    a.axhline(r_safe, color="k", lw=0.8, label="R_safe")
+    a.axhline(r_switch, color="0.5", lw=0.8, ls="--", label="R_switch")
+    a.set(ylabel="R (m)", title="(a) range to the target")
+    b.set(ylabel="cond(O)", title="(b) condition number (geometric mean; band 25-75 %)")
+    _legend(fig, a)
+    fig.suptitle(_title(settings, "Range and observability (Fig. 10b, 10d)", arms), fontsize=10)
+    return _save(fig, out_dir, "sweep_range_cond")
+
+
+# --- trajectories (Fig. 10a, 11a) -----------------------------------------------------------------------
+
+
+def _scene(ax, target, r_safe, r_switch):
+    angle = np.linspace(0, 2 * np.pi, 361)
+    for radius, style in ((r_safe, "-"), (r_switch, "--")):
+        ax.plot(target[0] + radius * np.cos(angle), target[1] + radius * np.sin(angle), style, color="0.6", lw=0.8)
+    ax.plot(*target, "k*", ms=10, zorder=5)
+    ax.set_aspect("equal", adjustable="box")
+    ax.grid(alpha=0.3)
+
+
+def draw_trajectories(arms, colors, out_dir: Path, settings: dict, target, r_safe, r_switch) -> list[Path]:
+    """One panel per arm with up to :data:`TRAJECTORIES_PER_ARM` seeds, and (with several arms) a first panel
+    with each arm's first seed; the target, the R_safe (solid) and R_switch (dashed) circles."""
+    per_arm = [[run for run in runs if run.has("x_u", "y_u")] for _, runs in arms]
+    if not any(per_arm):
+        return []
+    panels = ([("all arms (first seed of each)", None)] if len(arms) > 1 else []) + [
+        (label, i) for i, (label, _) in enumerate(arms) if per_arm[i]
+    ]
+    ncols = min(4, len(panels))
+    nrows = math.ceil(len(panels) / ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.9 * ncols, 4.2 * nrows + 0.9), sharex=True, sharey=True,
+                             squeeze=False, layout="constrained")
+    for ax, (title, index) in zip(axes.ravel(), panels):
+        _scene(ax, target, r_safe, r_switch)
+        if index is None:
+            for (label, _), runs, color in zip(arms, per_arm, colors):
+                if runs:
+                    ax.plot(runs[0].trace["x_u"], runs[0].trace["y_u"], color=color, lw=1.1, label=label)
+            ax.legend(fontsize=7, loc="best")
+        else:
+            shown = per_arm[index][:TRAJECTORIES_PER_ARM]
+            for j, run in enumerate(shown):
+                ax.plot(run.trace["x_u"], run.trace["y_u"], color=colors[index], lw=0.9,
+                        alpha=1.0 if j == 0 else 0.45)
+            seeds = ", ".join(str(run.seed) for run in shown)
+            more = f" of {len(per_arm[index])} runs" if len(per_arm[index]) > len(shown) else ""
+            title = f"{title}\nseeds {seeds}{more}"
+        starts = [runs[0] for runs in per_arm if runs] if index is None else per_arm[index][:TRAJECTORIES_PER_ARM]
+        ax.plot([r.trace["x_u"].iloc[0] for r in starts], [r.trace["y_u"].iloc[0] for r in starts], "ko", ms=4,
+                ls="none")
+        ax.set_title(title, fontsize=9)
+    xs = np.concatenate([run.trace["x_u"].to_numpy(float) for runs in per_arm for run in runs[:TRAJECTORIES_PER_ARM]]
+                        + [[target[0] - r_switch, target[0] + r_switch]])
+    ys = np.concatenate([run.trace["y_u"].to_numpy(float) for runs in per_arm for run in runs[:TRAJECTORIES_PER_ARM]]
+                        + [[target[1] - r_switch, target[1] + r_switch]])
+    centre = (np.nanmin(xs) + np.nanmax(xs)) / 2, (np.nanmin(ys) + np.nanmax(ys)) / 2
+    half = 0.53 * max(np.nanmax(xs) - np.nanmin(xs), np.nanmax(ys) - np.nanmin(ys))
+    axes[0, 0].set(xlim=(centre[0] - half, centre[0] + half), ylim=(centre[1] - half, centre[1] + half))
+    for ax in axes.ravel()[len(panels):]:
+        ax.set_visible(False)
+    for i, ax in enumerate(axes.ravel()[:len(panels)]):
+        if i + ncols >= len(panels):  # nothing drawn below this panel: it carries the x axis
+            ax.xaxis.set_tick_params(labelbottom=True)
+            ax.set_xlabel("x (m)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("y (m)")
+    what = "Trajectories (Fig. 10a, 11a); star: target; circles: R_safe (solid), R_switch (dashed); dot: start"
+    fig.suptitle(_title(settings, what, arms), fontsize=10)
+    return _save(fig, out_dir, "sweep_trajectories")
+
+
+# --- fronts (Fig. 13) -----------------------------------------------------------------------------------
+
+
+def _front_parts(fronts: pd.DataFrame, t: float):
+    """(obtained, reference) rows of one time, with ``f2_deg``; either may be empty."""
+    rows = fronts[np.isclose(_numeric(fronts["t"]), t)]
+    if "f2_deg" not in rows.columns:
+        rows = rows.assign(f2_deg=np.rad2deg(_numeric(rows["f2"])))
+    rows = rows.assign(f1=_numeric(rows["f1"]), f2_deg=_numeric(rows["f2_deg"])).dropna(subset=["f1", "f2_deg"])
+    return rows[rows["kind"] == "obtained"], rows[rows["kind"] == "reference"].sort_values("f1")
+
+
+def draw_fronts(arms, colors, out_dir: Path, settings: dict) -> list[Path]:
+    """Fig. 13: per time (10 s, 50 s) every arm's obtained fronts over its runs (points) and each run's own
+    reference front (grey lines); top row as the paper (raw f1, f2), bottom row relative to the ideal point of
+    each run's reference front, so that runs in different states can be compared."""
+    usable = [[run for run in runs if run.fronts is not None and {"t", "kind", "f1"} <= set(run.fronts.columns)
+               and ({"f2_deg"} & set(run.fronts.columns) or {"f2"} & set(run.fronts.columns))] for _, runs in arms]
+    times = sorted({float(t) for runs in usable for run in runs for t in _numeric(run.fronts["t"]).dropna().unique()})
+    times = times[:MAX_FRONT_TIMES]
+    if not times:
+        return []
+    fig, axes = plt.subplots(2, len(times), figsize=(max(6.0 * len(times), 7.5), 9.0), squeeze=False,
+                             layout="constrained")
+    gap = np.full((1, 2), np.nan)
+    for column, t in enumerate(times):
+        raw, rel = axes[0, column], axes[1, column]
+        references: dict[str, list[np.ndarray]] = {"raw": [], "rel": []}
+        for (label, _), runs, color, marker in zip(arms, usable, colors, itertools.cycle(MARKERS)):
+            points, relative, count = [], [], 0
+            for run in runs:
+                obtained, reference = _front_parts(run.fronts, t)
+                ideal = np.array([reference["f1"].min(), reference["f2_deg"].min()]) if len(reference) else None
+                if ideal is not None:
+                    curve = reference[["f1", "f2_deg"]].to_numpy()
+                    references["raw"] += [curve, gap]
+                    references["rel"] += [curve - ideal, gap]
+                if len(obtained):
+                    count += 1
+                    points.append(obtained[["f1", "f2_deg"]].to_numpy())
+                    if ideal is not None:
+                        relative.append(points[-1] - ideal)
+            for ax, data in ((raw, points), (rel, relative)):
+                if data:
+                    xy = np.vstack(data)
+                    ax.scatter(xy[:, 0], xy[:, 1], s=9, color=color, marker=marker, alpha=0.6, lw=0, rasterized=True,
+                               zorder=2, label=f"{label} ({count} runs)")
+        for ax, key in ((raw, "raw"), (rel, "rel")):
+            if references[key]:
+                # one line for every run's reference (NaN rows break it), dots where a front is a single point
+                xy = np.vstack(references[key])
+                ax.plot(xy[:, 0], xy[:, 1], color="0.45", lw=0.8, alpha=0.45, zorder=1, rasterized=True)
+                alone = np.isnan(np.roll(xy[:, 0], 1)) & np.isnan(np.roll(xy[:, 0], -1)) & ~np.isnan(xy[:, 0])
+                ax.plot(xy[alone, 0], xy[alone, 1], ".", color="0.45", ms=4, alpha=0.6, zorder=1)
+        raw.plot([], [], color="0.45", lw=0.8, label="reference front of each run")
+        raw.set(xlabel="f1 = |R - R_safe| (m)", ylabel="f2 = ||lambda| - 90| (deg)",
+                title=f"({'abcdefgh'[column]}) t = {t:g} s, as the paper")
+        rel.set(xlabel="f1 - min f1 of the run's reference (m)", ylabel="f2 - min f2 of the run's reference (deg)",
+                title=f"({'abcdefgh'[len(times) + column]}) t = {t:g} s, relative to each run's reference ideal point")
+        for ax in (raw, rel):
+            ax.grid(alpha=0.3)
+            ax.ticklabel_format(axis="x", useOffset=False)
+        raw.legend(fontsize=8, markerscale=2)
+    fig.suptitle(_title(settings, "Pareto fronts at fixed times (Fig. 13); points: obtained fronts over the runs",
+                        arms), fontsize=10)
+    return _save(fig, out_dir, "sweep_fronts")
+
+
+# --- box plots ------------------------------------------------------------------------------------------
+
+
+def _metric_values(records: list[dict], name: str) -> np.ndarray:
+    values = [(r.get("metrics") or {}).get(name) for r in records]
+    values = np.array([v if isinstance(v, (int, float)) and not isinstance(v, bool) else np.nan for v in values],
+                      dtype=float)
+    return values[np.isfinite(values)]
+
+
+def box_metrics(records: list[dict], extra: list[str] = ()) -> list[str]:
+    """:data:`BOX_METRICS` and ``extra`` that have a finite value in some record."""
+    return [m for m in dict.fromkeys([*BOX_METRICS, *extra]) if len(_metric_values(records, m))]
+
+
+def draw_boxplots(arms: list[tuple[str, list[dict]]], out_dir: Path, settings: dict, colors=None) -> list[Path]:
+    """One panel per metric (:func:`box_metrics`): a box per arm (quartiles, whiskers 1.5 IQR) and every run as a
+    point; a log axis when the values are positive and span more than two decades."""
+    records = [r for _, runs in arms for r in runs]
+    metrics = box_metrics(records, settings.get("metrics") or [])
+    if not metrics:
+        return []
+    colors = colors or _colors(arms)
+    ncols = min(4, len(metrics))
+    nrows = math.ceil(len(metrics) / ncols)
+    width = max(3.4, 0.42 * len(arms) + 1.2)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, 3.3 * nrows + 0.6), squeeze=False,
+                             layout="constrained")
+    labels = [label for label, _ in arms]
+    rng = np.random.default_rng(0)
+    for ax, metric in zip(axes.ravel(), metrics):
+        data = [_metric_values(runs, metric) for _, runs in arms]
+        positions = [i + 1 for i, d in enumerate(data) if len(d)]
+        boxes = ax.boxplot([d for d in data if len(d)], positions=positions, widths=0.6, showfliers=False,
+                           patch_artist=True, medianprops={"color": "k"})
+        for patch, position in zip(boxes["boxes"], positions):
+            patch.set(facecolor=colors[position - 1], alpha=0.35)
+        for i, values in enumerate(data):
+            ax.scatter(i + 1 + rng.uniform(-0.15, 0.15, len(values)), values, s=9, color=colors[i], lw=0, zorder=3,
+                       alpha=0.8)
+        finite = np.concatenate([d for d in data if len(d)])
+        if finite.min() > 0 and finite.max() / finite.min() > 100:
+            ax.set_yscale("log")
+        unit = METRIC_UNITS.get(metric)
+        ax.set_title(metric + (f" ({unit})" if unit else ""), fontsize=10)
+        ax.set_xticks(range(1, len(arms) + 1))
+        long = max(map(len, labels)) * len(labels) > 40
+        ax.set_xticklabels(labels, rotation=30 if long else 0, ha="right" if long else "center", fontsize=8)
+        ax.set_xlim(0.4, len(arms) + 0.6)
+        ax.grid(alpha=0.3, axis="y")
+    for ax in axes.ravel()[len(metrics):]:
+        ax.set_visible(False)
+    fig.suptitle(_title(settings, "Per-run metrics (box: quartiles, whiskers: 1.5 IQR; points: runs)", arms),
+                 fontsize=10)
+    return _save(fig, out_dir, "sweep_boxplots")
+
+
+def draw_boxplots_only(arms, out_dir: Path, settings: dict) -> list[Path]:
+    """A sweep without traces (any problem): the box plots only."""
+    return draw_boxplots(arms, Path(out_dir), settings)
+
+
+# --- the whole sweep ------------------------------------------------------------------------------------
+
+
+def draw_sweep(arms: list[tuple[str, list[dict]]], out_dir: Path, settings: dict) -> list[Path]:
+    """Every sweep figure that has data; returns the PNG and PDF paths."""
+    out_dir = Path(out_dir)
+    colors = _arm_colors(arms, settings)
+    runs = [(label, [Run(record) for record in records]) for label, records in arms]
+    first = arms[0][1][0] if arms and arms[0][1] else {}
+    target = (_problem_value(first, "target_x", 500.0), _problem_value(first, "target_y", 500.0))
+    r_safe = _problem_value(first, "r_safe", 50.0)
+    r_switch = _problem_value(first, "r_switch", 300.0)
+    paths: list[Path] = []
+    paths += draw_errors(runs, colors, out_dir, settings)
+    paths += draw_trajectories(runs, colors, out_dir, settings, target, r_safe, r_switch)
+    paths += draw_separation(runs, colors, out_dir, settings)
+    paths += draw_range_cond(runs, colors, out_dir, settings, r_safe, r_switch)
+    paths += draw_fronts(runs, colors, out_dir, settings)
+    paths += draw_boxplots(arms, out_dir, settings, colors)
+    return paths

@@ -1,0 +1,170 @@
+"""``python -m harness.plot SWEEP_DIR``: the arms, the sweep figures, tolerance of missing tables, CLI dispatch."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import warnings
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+from harness import plot
+from harness.records import atomic_write_csv, write_record
+from problems.bearing_only import sweep_figures
+
+from .helpers import RandomSearch, run_episode
+
+SWEEP_FIGURES = ("sweep_errors", "sweep_trajectories", "sweep_separation", "sweep_range_cond", "sweep_fronts",
+                 "sweep_boxplots")
+
+
+def _record(optimizer: str, seed: int, metrics: dict, problem: str = "bearing_only", status: str = "ok",
+            **problem_config) -> dict:
+    return {
+        "problem": problem, "optimizer": optimizer, "seed": seed, "status": status, "error": None, "metrics": metrics,
+        "config": {"seed": seed, "problem": {"duration": 10.5, "r_safe": 50.0, **problem_config},
+                   "optimizer": {"n_samples": 60, **({"alpha": 0.1} if optimizer == "b" else {})}},
+    }
+
+
+@pytest.fixture(scope="module")
+def episodes():
+    """Two short episodes (10.5 s, so the t = 10 s front is stored), reused as the runs of two arms."""
+    return [run_episode(RandomSearch(60), seed=seed, duration=10.5, front_every=0) for seed in (0, 1)]
+
+
+def _write_run(directory, record, result, trace=True, fronts=True):
+    write_record(directory, record)
+    if trace:
+        atomic_write_csv(directory / "trace.csv", result.trace)
+    if fronts and "fronts" in result.tables:
+        atomic_write_csv(directory / "fronts.csv", result.tables["fronts"])
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory, episodes):
+    """Arms ``a`` and ``b`` (an optimizer key), two seeds each; ``b`` has an own parameter (``alpha``)."""
+    root = tmp_path_factory.mktemp("sweep")
+    for optimizer in ("a", "b"):
+        for seed, result in enumerate(episodes):
+            _write_run(root / f"optimizer={optimizer},seed={seed}", _record(optimizer, seed, result.metrics), result)
+    return root
+
+
+def _assert_drawn(png):
+    pixels = matplotlib.image.imread(png)
+    assert pixels.shape[0] > 300 and np.std(pixels) > 0.05, png  # a drawn figure, not a blank page
+
+
+def test_sweep_writes_every_figure_as_png_and_pdf(sweep, tmp_path):
+    paths = plot.plot_sweep(sweep, tmp_path)
+    assert sorted(p.name for p in paths) == sorted(f"{n}.{e}" for n in SWEEP_FIGURES for e in ("png", "pdf"))
+    for path in paths:
+        assert path.parent == tmp_path and path.stat().st_size > 10_000
+        if path.suffix == ".png":
+            _assert_drawn(path)
+    assert (tmp_path / "sweep_fronts.pdf").read_bytes().startswith(b"%PDF")
+
+
+def test_arms_are_the_varying_keys_without_the_seed_and_dependent_keys(sweep):
+    records = plot.read_records(sweep)
+    keys, arms = plot.sweep_arms(records)
+    assert keys == ["optimizer"]  # not seed, not optimizer.alpha (which only follows the optimizer)
+    assert [(label, [r["seed"] for r in runs]) for label, runs in arms] == [("a", [0, 1]), ("b", [0, 1])]
+    keys, arms = plot.sweep_arms(records, by=["seed"])
+    assert keys == ["seed"] and [label for label, _ in arms] == ["seed=0", "seed=1"]
+    with pytest.raises(SystemExit, match="no such key"):
+        plot.sweep_arms(records, by=["problem.nope"])
+
+
+def test_arms_prefer_report_by_and_sort_numbers(tmp_path):
+    for i, (theta0, mode) in enumerate([(75.0, "open"), (15.0, "open"), (75.0, "closed"), (15.0, "closed")]):
+        write_record(tmp_path / f"r{i}", _record("a", i, {"pos_rmse": 1.0 + i}, theta0=theta0, mode=mode))
+    (tmp_path / "multirun.yaml").write_text(
+        "report:\n  by: [problem.mode]\nhydra:\n  overrides:\n    task: ['problem.mode=open,closed']\n"
+    )
+    settings = plot.sweep_settings(tmp_path)
+    assert settings["by"] == ["problem.mode"] and settings["order"]["problem.mode"] == ["open", "closed"]
+    keys, arms = plot.sweep_arms(plot.read_records(tmp_path), settings=settings)
+    assert keys == ["problem.mode", "problem.theta0"]  # report.by first, then what else varies
+    assert [label for label, _ in arms] == [
+        "mode=open, theta0=15", "mode=open, theta0=75", "mode=closed, theta0=15", "mode=closed, theta0=75"]
+
+
+def test_missing_traces_fronts_and_columns_are_skipped(tmp_path, episodes):
+    result = episodes[0]
+    _write_run(tmp_path / "good", _record("a", 0, result.metrics), result)
+    _write_run(tmp_path / "no_tables", _record("a", 1, result.metrics), result, trace=False, fronts=False)
+    short = result.trace.drop(columns=["separation_angle", "bias_err_deg"])
+    write_record(tmp_path / "few_columns", _record("b", 0, result.metrics))
+    atomic_write_csv(tmp_path / "few_columns" / "trace.csv", short)
+    (tmp_path / "few_columns" / "fronts.csv").write_text("t,kind\n")  # a header only
+    write_record(tmp_path / "failed", _record("b", 1, {}, status="failed"))
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "record.json").write_text("{not json")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # nothing leaks out as a warning either
+        paths = plot.plot_sweep(tmp_path)
+    names = {p.stem for p in paths}
+    assert names == set(SWEEP_FIGURES)
+    # the separation figure has one arm's data only, but is still drawn; the arms are a and b
+    with pytest.warns(UserWarning, match="unreadable record"):
+        records = plot.read_records(tmp_path)
+    assert [label for label, _ in plot.sweep_arms(records)[1]] == ["a", "b"]
+
+
+def test_sweep_without_traces_draws_only_box_plots(tmp_path):
+    for i, (problem, optimizer) in enumerate([("zdt1", "a"), ("zdt1", "b"), ("srn", "a"), ("srn", "b")] * 2):
+        write_record(tmp_path / f"r{i}", _record(optimizer, i // 4, {"igd": 0.1 * (i + 1), "hv": 0.5, "gd": None},
+                                                 problem=problem))
+    paths = plot.plot_sweep(tmp_path, tmp_path / "figs")
+    assert sorted(p.name for p in paths) == ["sweep_boxplots.pdf", "sweep_boxplots.png"]
+    _assert_drawn(tmp_path / "figs" / "sweep_boxplots.png")
+    assert sweep_figures.box_metrics([{"metrics": {"igd": 1.0, "gd": None, "pos_rmse": float("nan")}}]) == ["igd"]
+
+
+def test_cli_dispatches_run_dir_sweep_dir_and_heatmap(sweep, tmp_path, episodes, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(sweep / "optimizer=a,seed=0", run)
+    assert plot.main([str(run), "--out", str(tmp_path / "run_figs")]) == 0
+    assert sorted(p.name for p in (tmp_path / "run_figs").iterdir()) == ["figure8.pdf", "figure8.png"]
+
+    out = tmp_path / "sweep_figs"
+    assert plot.main([str(sweep), "--out", str(out), "--by", "optimizer"]) == 0
+    assert {p.stem for p in out.iterdir()} == set(SWEEP_FIGURES)
+    assert str(out / "sweep_errors.png") in capsys.readouterr().out
+
+    assert plot.main(["--heatmap", "--out", str(tmp_path / "hm")]) == 0
+    assert sorted(p.name for p in (tmp_path / "hm").iterdir()) == ["fig4_heatmap.pdf", "fig4_heatmap.png"]
+
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(SystemExit):
+        plot.main([str(tmp_path / "empty")])
+    with pytest.raises(SystemExit):
+        plot.main([])
+    failed_only = tmp_path / "failed_only"
+    write_record(failed_only / "r0", _record("a", 0, {}, status="failed"))
+    assert plot.main([str(failed_only)]) == 1
+    assert "no ok records" in capsys.readouterr().err
+
+
+def test_time_band_is_mean_and_quartiles_per_time():
+    import pandas as pd
+
+    traces = [pd.DataFrame({"t": [0.0, 0.1], "x": [float(v), 2.0 * v]}) for v in (1, 2, 3, 4, 5)]
+    traces.append(pd.DataFrame({"t": [0.0], "x": [np.inf]}))  # an infinity (singular cond) is left out
+    band = sweep_figures.time_band(traces, "x")
+    assert band["t"].tolist() == [0.0, 0.1] and band["n"].tolist() == [5, 5]
+    assert np.allclose(band["mean"], [3.0, 6.0]) and np.allclose(band["lo"], [2.0, 4.0])
+    assert np.allclose(band["hi"], [4.0, 8.0])
+    assert np.allclose(sweep_figures.time_band(traces, "x", log=True)["mean"], [120 ** 0.2, 2 * 120 ** 0.2])
+
+
+def test_record_json_roundtrip_keeps_arm_labels(tmp_path):
+    write_record(tmp_path / "r0", _record("a", 0, {"pos_rmse": 1.0}, delta=0.1))
+    write_record(tmp_path / "r1", _record("a", 0, {"pos_rmse": 2.0}, delta=None))
+    keys, arms = plot.sweep_arms(plot.read_records(tmp_path))
+    assert keys == ["problem.delta"] and {label for label, _ in arms} == {"delta=0.1", "delta=None"}
+    assert json.loads((tmp_path / "r1" / "record.json").read_text())["config"]["problem"]["delta"] is None
