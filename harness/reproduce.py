@@ -1,4 +1,4 @@
-"""``python -m harness.reproduce [--smoke] [--seeds N] [--jobs N] [--out DIR] [--only NAME ...]``.
+"""``python -m harness.reproduce [--smoke] [--seeds N] [--sqp-seeds N] ... [--jobs N] [--out DIR] [--only DIR ...]``.
 
 Runs the paper's experiments (the presets in ``conf/experiment/``) exactly as a user would type them,
 ``python -m harness +experiment=NAME -m``, in parallel with the joblib launcher and into fixed sweep
@@ -7,8 +7,10 @@ tables (with the paper's values beside ours), its figures, and ``REPRODUCTION.md
 the paper marked as holding or not, with the test behind it.
 
 ``--smoke`` runs every preset at 3 seeds and 10 s episodes (part of the test suite); the full run is
-100 seeds of 100 s. pymoo's NSGA-II costs about ten times the others per control step, so in the
-optimizer comparison it runs at ``--nsga2-seeds`` seeds (default 20), which the report states.
+100 seeds of 100 s. SQP and pymoo's NSGA-II cost ten to twenty times the others per control step, so
+in the optimizer comparison they run at fewer seeds (``--sqp-seeds`` 30, ``--nsga2-seeds`` 20; the
+horizon variant: ``--variant-seeds`` 30, ``--variant-sqp-seeds`` 10), which the report states. Seeds
+are paired (seed s gives every arm the same noise), so a smaller arm is compared on its seeds.
 """
 
 from __future__ import annotations
@@ -22,42 +24,46 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-#: the four optimizers the paper compares; NSGA-II is our addition and runs separately (see --nsga2-seeds)
-PAPER_OPTIMIZERS = "ncmogwo,mopso,moaoa,sqp"
+#: the optimizers whose per-step cost is the paper's budget's; SQP (about 10x, 25x at horizon 50) and
+#: pymoo's NSGA-II (about 15x) run at fewer seeds, which the report states
+FAST_OPTIMIZERS = "ncmogwo,mopso,moaoa"
 
 
 @dataclass(frozen=True)
-class Experiment:
-    """One preset, the overrides it runs with, and the sweep directory it writes (default: its name)."""
+class Sweep:
+    """One call of a preset: its overrides, the sweep directory it writes and which setting gives its
+    number of seeds. Several sweeps may share a directory (the arms of one table)."""
 
-    name: str
+    experiment: str
+    directory: str
     overrides: tuple[str, ...] = ()
-    sweep: str = ""
-
-    @property
-    def directory(self) -> str:
-        return self.sweep or self.name
+    seeds_from: str = "seeds"
 
 
-EXPERIMENTS = (
-    Experiment("table2"),
-    Experiment("table3"),
-    Experiment("fig11"),
-    Experiment("table5", (f"optimizer={PAPER_OPTIMIZERS}",)),
+SWEEPS = (
+    Sweep("table2", "table2"),
+    Sweep("table3", "table3"),
+    Sweep("fig11", "fig11"),
+    Sweep("table5", "table5", (f"optimizer={FAST_OPTIMIZERS}",)),
+    Sweep("table5", "table5", ("optimizer=sqp",), "sqp_seeds"),
+    Sweep("table5", "table5", ("optimizer=nsga2",), "nsga2_seeds"),
+    # the variant the SPEC flags as decisive for the optimizer comparison: a 5 s planning horizon, under
+    # which the one-step front's range objective carries weight and the UAV reaches the orbit at R_safe
+    Sweep("table5", "table5_horizon50", (f"optimizer={FAST_OPTIMIZERS}", "problem.horizon=50"), "variant_seeds"),
+    Sweep("table5", "table5_horizon50", ("optimizer=sqp", "problem.horizon=50"), "variant_sqp_seeds"),
 )
+DIRECTORIES = tuple(dict.fromkeys(sweep.directory for sweep in SWEEPS))
 
-#: the variant the SPEC flags as decisive for the optimizer comparison: a 5 s planning horizon, under
-#: which the one-step front's range objective carries weight and the UAV reaches the orbit at R_safe
-HORIZON_VARIANT = Experiment(
-    "table5", (f"optimizer={PAPER_OPTIMIZERS}", "problem.horizon=50"), sweep="table5_horizon50"
-)
+#: seeds per setting: the full run, and --smoke
+DEFAULT_SEEDS = {"seeds": 100, "sqp_seeds": 30, "nsga2_seeds": 20, "variant_seeds": 30, "variant_sqp_seeds": 10}
+SMOKE_SEEDS = dict.fromkeys(DEFAULT_SEEDS, 3)
 
 
-def harness_command(experiment: Experiment, sweep_dir: Path, seeds: int, jobs: int, extra: list[str]) -> list[str]:
+def harness_command(sweep: Sweep, sweep_dir: Path, seeds: int, jobs: int, extra: list[str]) -> list[str]:
     return [
-        sys.executable, "-m", "harness", f"+experiment={experiment.name}", "-m",
+        sys.executable, "-m", "harness", f"+experiment={sweep.experiment}", "-m",
         "hydra/launcher=parallel", f"hydra.launcher.n_jobs={jobs}", f"hydra.sweep.dir={sweep_dir}",
-        f"seed=range({seeds})", *experiment.overrides, *extra,
+        f"seed=range({seeds})", *sweep.overrides, *extra,
     ]
 
 
@@ -74,51 +80,50 @@ def run_sweep(command: list[str], log: Path) -> tuple[int, float]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m harness.reproduce", description=__doc__.splitlines()[0])
     parser.add_argument("--smoke", action="store_true", help="3 seeds, 10 s episodes (a quick end-to-end check)")
-    parser.add_argument("--seeds", type=int, help="seeds per arm (default 100; 3 with --smoke)")
-    parser.add_argument("--nsga2-seeds", type=int, help="seeds for the NSGA-II arm (default 20; 3 with --smoke)")
+    for setting, help_text in (
+        ("seeds", "seeds per arm"), ("sqp_seeds", "seeds of the SQP arm of tables 5 and 6"),
+        ("nsga2_seeds", "seeds of the NSGA-II arm"), ("variant_seeds", "seeds per arm of the horizon variant"),
+        ("variant_sqp_seeds", "seeds of its SQP arm"),
+    ):
+        parser.add_argument("--" + setting.replace("_", "-"), type=int, dest=setting,
+                            help=f"{help_text} (default {DEFAULT_SEEDS[setting]}; 3 with --smoke; 0 skips)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel jobs (default: all cores)")
     parser.add_argument("--out", type=Path, help="output directory (default results/reproduction[-smoke])")
-    parser.add_argument("--only", nargs="+", choices=[e.name for e in EXPERIMENTS] + [HORIZON_VARIANT.sweep],
-                        help="run only these")
-    parser.add_argument("--variant-seeds", type=int, help="seeds for the horizon variant (default 30; 3 with --smoke; 0 skips)")
+    parser.add_argument("--only", nargs="+", choices=DIRECTORIES, help="run only these sweep directories")
     parser.add_argument("--report-only", action="store_true", help="skip running; rebuild tables and REPRODUCTION.md")
     parser.add_argument("--publish", action="store_true", help="copy REPRODUCTION.md and its figures into the repository")
     parser.add_argument("extra", nargs="*", help="further overrides for every sweep (e.g. problem.integrator=euler)")
     args = parser.parse_args(argv)
 
-    seeds = args.seeds or (3 if args.smoke else 100)
-    nsga2_seeds = args.nsga2_seeds or (3 if args.smoke else 20)
-    variant_seeds = args.variant_seeds if args.variant_seeds is not None else (3 if args.smoke else 30)
+    defaults = SMOKE_SEEDS if args.smoke else DEFAULT_SEEDS
+    seeds = {k: default if getattr(args, k) is None else getattr(args, k) for k, default in defaults.items()}
     extra = list(args.extra) + (["problem.duration=10"] if args.smoke else [])
     out = (args.out or Path("results") / ("reproduction-smoke" if args.smoke else "reproduction")).resolve()
     out.mkdir(parents=True, exist_ok=True)
     log = out / "sweeps.log"
-    planned = [(e, seeds) for e in EXPERIMENTS] + ([(HORIZON_VARIANT, variant_seeds)] if variant_seeds else [])
-    chosen = [(e, n) for e, n in planned if not args.only or e.directory in args.only]
+    chosen = [s for s in SWEEPS if seeds[s.seeds_from] > 0 and (not args.only or s.directory in args.only)]
 
     timings: dict[str, float] = {}
     failures = []
     if not args.report_only:
-        for experiment, n_seeds in chosen:
-            sweep_dir = out / experiment.directory
-            print(f"{experiment.directory}: running into {sweep_dir} (log: {log})", flush=True)
-            code, seconds = run_sweep(harness_command(experiment, sweep_dir, n_seeds, args.jobs, extra), log)
-            if experiment is EXPERIMENTS[-1]:
-                nsga2 = Experiment("table5", ("optimizer=nsga2",))
-                code2, seconds2 = run_sweep(harness_command(nsga2, sweep_dir, nsga2_seeds, args.jobs, extra), log)
-                code, seconds = max(code, code2), seconds + seconds2
-            timings[experiment.directory] = seconds
-            print(f"{experiment.directory}: exit {code} after {seconds:.0f} s", flush=True)
-            if code != 0:
-                failures.append(experiment.directory)
+        for sweep in chosen:
+            sweep_dir = out / sweep.directory
+            n_seeds = seeds[sweep.seeds_from]
+            print(f"{sweep.directory} ({' '.join(sweep.overrides) or 'all arms'}, {n_seeds} seeds): running into "
+                  f"{sweep_dir} (log: {log})", flush=True)
+            code, seconds = run_sweep(harness_command(sweep, sweep_dir, n_seeds, args.jobs, extra), log)
+            timings[sweep.directory] = timings.get(sweep.directory, 0.0) + seconds
+            print(f"{sweep.directory}: exit {code} after {seconds:.0f} s", flush=True)
+            if code != 0 and sweep.directory not in failures:
+                failures.append(sweep.directory)
 
     from harness.reproduction_report import publish, write_reproduction
 
     settings = {
-        "seeds": seeds, "nsga2_seeds": nsga2_seeds, "variant_seeds": variant_seeds, "extra": extra, "jobs": args.jobs, "smoke": args.smoke,
+        **seeds, "extra": extra, "jobs": args.jobs, "smoke": args.smoke,
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}",
     }
-    path = write_reproduction(out, [e.directory for e, _ in chosen], timings, settings)
+    path = write_reproduction(out, list(dict.fromkeys(s.directory for s in chosen)), timings, settings)
     print(f"wrote {path}")
     if args.publish:
         print(f"published {publish(out, Path(__file__).resolve().parent.parent)}")

@@ -103,7 +103,10 @@ def experiment_section(name: str, out: Path, figures_dir: Path) -> tuple[str, li
     by, metrics = settings["by"], settings["metrics"]
     control = None if settings.get("control") is None else str(settings["control"])
     summary = report.build_summary(records, by, metrics, control=control, paper=settings.get("paper_table") or False)
-    report.write_summary(records, sweep_dir, by, metrics, control=control, paper=settings.get("paper_table") or False)
+    # table6 reads table5's sweep: its own tables go beside it, so neither overwrites the other's
+    table_dir = out / name
+    table_dir.mkdir(parents=True, exist_ok=True)
+    report.write_summary(records, table_dir, by, metrics, control=control, paper=settings.get("paper_table") or False)
     table = records_table(records)
     ok = table[table["status"] == "ok"]
     failed = len(table) - len(ok)
@@ -149,8 +152,9 @@ def write_reproduction(out: Path, names: list[str], timings: dict[str, float], s
         "# Reproduction of Peng et al. (2024), Biomimetics 9(9) 510",
         "",
         "Made by `python -m harness.reproduce" + (" --smoke" if settings["smoke"] else "") + "`: "
-        f"{settings['seeds']} seeds per arm (NSGA-II: {settings['nsga2_seeds']}; horizon variant: "
-        f"{settings['variant_seeds']}), overrides {settings['extra'] or 'none'}, "
+        f"{settings['seeds']} seeds per arm (SQP: {settings['sqp_seeds']}, NSGA-II: {settings['nsga2_seeds']}, "
+        "both too slow for 100 on this machine; horizon variant: "
+        f"{settings['variant_seeds']}, its SQP: {settings['variant_sqp_seeds']}), overrides {settings['extra'] or 'none'}, "
         f"{settings['jobs']} parallel jobs on {settings['machine']}"
         + (f"; the sweeps took {total / 60:.1f} min ({', '.join(f'{k} {v / 60:.1f}' for k, v in timings.items())})." if timings else "."),
         "",

@@ -29,12 +29,14 @@ def test_smoke_reproduction_succeeds(smoke):
     ("table3", "problem.delta", {0.06, 0.08, 0.1}),
     ("fig11", "problem.theta0", {15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0}),
     ("table5", "optimizer", {"ncmogwo", "mopso", "moaoa", "sqp", "nsga2"}),
+    ("table6", "optimizer", {"ncmogwo", "mopso", "moaoa", "sqp", "nsga2"}),
 ])
 def test_each_preset_writes_its_table_with_marks(smoke, experiment, key, arms):
     out, _ = smoke
     summary = pd.read_csv(out / experiment / "summary.csv")
     assert set(summary[key]) == arms
-    assert set(summary.loc[summary["metric"] == "pos_rmse", "n"]) == {3}
+    headline = "igd" if experiment == "table6" else "pos_rmse"
+    assert set(summary.loc[summary["metric"] == headline, "n"]) == {3}
     assert {"p_signed_rank_holm", "a12", "mark"} <= set(summary.columns)
     assert set(summary["mark"].dropna()) <= {"+", "-", "="}
     tex = (out / experiment / "summary.tex").read_text()
