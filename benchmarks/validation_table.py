@@ -186,7 +186,7 @@ def render(results: dict, costs: dict, n_seeds: int, command: str) -> str:
         "`minimize` at the defaults (100 x 10) on the per-step UAV problem (SPEC section 4: "
         "`(V, omega, delta)`, two objectives, the CBF and safe-range constraints; "
         "`problems.bearing_only.step_problem.StepProblem` at one state, see `step_problem()` in the script), "
-        "50 calls after one warm-up, on a shared 2-core machine (times are indicative).",
+        "50 calls after one warm-up, on a shared 2-core machine (times are indicative; `python -m harness.bench` measures them side by side on a quiet machine, see `docs/performance.md`).",
         "",
         "| optimizer | ms per call (median) | ms per call (p95) | evaluations per call |",
         "|---|---:|---:|---:|",
