@@ -16,6 +16,7 @@ are paired (seed s gives every arm the same noise), so a smaller arm is compared
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import subprocess
@@ -23,6 +24,8 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+
+from harness.records import atomic_write_text
 
 #: the optimizers whose per-step cost is the paper's budget's; SQP (about 10x, 25x at horizon 50) and
 #: pymoo's NSGA-II (about 15x) run at fewer seeds, which the report states
@@ -77,6 +80,10 @@ def run_sweep(command: list[str], log: Path) -> tuple[int, float]:
     return code, time.perf_counter() - start
 
 
+def _added(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
+    return {key: a.get(key, 0.0) + b.get(key, 0.0) for key in {**a, **b}}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m harness.reproduce", description=__doc__.splitlines()[0])
     parser.add_argument("--smoke", action="store_true", help="3 seeds, 10 s episodes (a quick end-to-end check)")
@@ -103,6 +110,10 @@ def main(argv: list[str] | None = None) -> int:
     log = out / "sweeps.log"
     chosen = [s for s in SWEEPS if seeds[s.seeds_from] > 0 and (not args.only or s.directory in args.only)]
 
+    # sweep seconds per directory, kept beside the records so that --report-only (and a resumed run) can
+    # still say how long the run took; a rerun adds the time it spent
+    timings_path = out / "timings.json"
+    recorded = json.loads(timings_path.read_text(encoding="utf-8")) if timings_path.exists() else {}
     timings: dict[str, float] = {}
     failures = []
     if not args.report_only:
@@ -113,6 +124,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{sweep_dir} (log: {log})", flush=True)
             code, seconds = run_sweep(harness_command(sweep, sweep_dir, n_seeds, args.jobs, extra), log)
             timings[sweep.directory] = timings.get(sweep.directory, 0.0) + seconds
+            atomic_write_text(timings_path, json.dumps(_added(recorded, timings), indent=1))
             print(f"{sweep.directory}: exit {code} after {seconds:.0f} s", flush=True)
             if code != 0 and sweep.directory not in failures:
                 failures.append(sweep.directory)
@@ -123,7 +135,9 @@ def main(argv: list[str] | None = None) -> int:
         **seeds, "extra": extra, "jobs": args.jobs, "smoke": args.smoke,
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}",
     }
-    path = write_reproduction(out, list(dict.fromkeys(s.directory for s in chosen)), timings, settings)
+    directories = list(dict.fromkeys(s.directory for s in chosen))
+    total = _added(recorded, timings)
+    path = write_reproduction(out, directories, {d: total[d] for d in directories if d in total}, settings)
     print(f"wrote {path}")
     if args.publish:
         print(f"published {publish(out, Path(__file__).resolve().parent.parent)}")

@@ -136,6 +136,78 @@ def _figures(sweep_dir: Path, figures_dir: Path, name: str) -> list[Path]:
     return [Path(p) for p in plot.plot_sweep(sweep_dir, target) if str(p).endswith(".png")]
 
 
+def _ok_runs(out: Path, sweep: str) -> pd.DataFrame:
+    directory = out / sweep
+    table = records_table(read_records(directory)) if directory.exists() else pd.DataFrame()
+    return table[table["status"] == "ok"] if len(table) else table
+
+
+def _statistic(runs: pd.DataFrame, metric: str, how: str = "mean", **where) -> float:
+    """``how`` of ``metric`` over the runs matching ``where`` (config keys with dots as ``__``); NaN if none."""
+    for key, value in where.items():
+        column = key.replace("__", ".")
+        if not len(runs) or column not in runs:
+            return float("nan")
+        runs = runs[runs[column].map(lambda v: report.same_label(v, value))]
+    if not len(runs) or metric not in runs:
+        return float("nan")
+    return float(getattr(runs[metric].astype(float), how)())
+
+
+def _paper(table: int, group: str, metric: str, statistic: str = "mean") -> float:
+    reported = report.paper_results(table)
+    row = reported[(reported["group"] == group) & (reported["metric"] == metric)]
+    return float(row[statistic].iloc[0]) if len(row) else float("nan")
+
+
+def discussion_section(out: Path) -> str:
+    """Why our numbers differ from the paper's, with the figures of this run that show it."""
+    table5, variant = _ok_runs(out, "table5"), _ok_runs(out, "table5_horizon50")
+    table3, fig11 = _ok_runs(out, "table3"), _ok_runs(out, "fig11")
+    ours = lambda runs, metric, how="mean", **w: _statistic(runs, metric, how, **w)  # noqa: E731
+    nc = {"optimizer": "ncmogwo"}
+    r_safe = ours(table5, "problem.r_safe", **nc)
+    lines = [
+        "## Why our numbers differ from the paper's", "",
+        "What the evidence of this run shows, for NCMOGWOA unless stated (`docs/bearing_only.md` has the "
+        "single-run analysis behind each point). None of these is tuned away: the defaults are the SPEC's.", "",
+        f"1. **The planning horizon decides the geometry.** With the SPEC's one-step (0.1 s) problem, the range "
+        f"objective f1 hardly varies across the front and TCM all but minimises f2 (fly tangentially): the "
+        f"UAV's closest approach is {ours(table5, 'min_range', **nc):.0f} m on average (R_safe = {r_safe:.0f} m), "
+        f"so it never reaches the paper's orbit at R_safe (its Figure 8). With a 5 s horizon "
+        f"(`problem.horizon=50`) the closest approach is {ours(variant, 'min_range', **nc):.0f} m and pos_rmse "
+        f"{ours(variant, 'pos_rmse', **nc):.1f} m instead of {ours(table5, 'pos_rmse', **nc):.1f} m "
+        f"(paper: {_paper(5, 'ncmogwo', 'pos_rmse'):.1f} m). The horizon is not stated in the paper.",
+        f"2. **The bias prior is tight and wrong.** P0 gives the bias a 0.1 deg standard deviation, the true "
+        f"bias is 3 deg and the initial estimate 0 (the SPEC's reading of the paper's b0): the filter trusts its "
+        f"prior and the bias estimate moves slowly, bias_rmse_deg {ours(table5, 'bias_rmse_deg', **nc):.2f} "
+        f"against the paper's {_paper(5, 'ncmogwo', 'bias_rmse_deg'):.2f}. The paper's printed b0 = 3 deg would "
+        f"make the bias error nearly zero; neither matches, so its actual prior is unknown.",
+        f"3. **Our runs vary far less between seeds.** The standard deviation of pos_rmse over seeds is "
+        f"{ours(table5, 'pos_rmse', 'std', **nc):.1f} m against the paper's "
+        f"{_paper(5, 'ncmogwo', 'pos_rmse', 'std'):.1f} m: here a seed changes only the measurement noise and the "
+        f"optimizer's random numbers, while the initial state and estimate are the SPEC's fixed values. A spread "
+        f"as large as the mean suggests randomised initial conditions the paper does not state. With our small "
+        f"spread, small differences between arms are significant, so our marks are not comparable to the "
+        f"paper's verdicts.",
+        f"4. **Tables 3 and Figure 11 select by TCM from the first step**, and TCM keeps the UAV far out: closest "
+        f"approach {ours(table3, 'min_range'):.0f} m in Table 3's runs, far from the spiral and orbit of the "
+        f"paper's figures; there a fixed delta changes little (pos_rmse "
+        + "/".join(f"{ours(table3, 'pos_rmse', problem__delta=d):.2f}" for d in (0.06, 0.08, 0.1))
+        + " m at delta 0.06/0.08/0.10).",
+        f"5. **theta0 = 45 deg is singular only at the start.** The median number of unobservable steps at 45 deg "
+        f"is {ours(fig11, 'unobservable_steps', 'median', problem__theta0=45):.0f}: the planner's bearing carries "
+        f"the bias error, so the first control already turns the UAV off the line of sight. The paper's "
+        f"unobservable case needs an unbiased planner bearing.",
+        f"6. **GD and IGD are on another scale.** Same formula as the paper (`sqrt(sum d^2) / n`), but against "
+        f"our per-step reference front (a dense grid of the step problem), which is small in objective space: "
+        f"GD {ours(table5, 'gd', **nc):.2g} against the paper's {_paper(6, 'ncmogwo', 'gd'):.2f}. The paper "
+        f"states neither its reference set nor a normalisation, so only the order of the arms can be compared.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def write_reproduction(out: Path, names: list[str], timings: dict[str, float], settings: dict) -> Path:
     figures_dir = out / "figures"
     names = list(names)
@@ -152,8 +224,9 @@ def write_reproduction(out: Path, names: list[str], timings: dict[str, float], s
         "# Reproduction of Peng et al. (2024), Biomimetics 9(9) 510",
         "",
         "Made by `python -m harness.reproduce" + (" --smoke" if settings["smoke"] else "") + "`: "
-        f"{settings['seeds']} seeds per arm (SQP: {settings['sqp_seeds']}, NSGA-II: {settings['nsga2_seeds']}, "
-        "both too slow for 100 on this machine; horizon variant: "
+        f"{settings['seeds']} seeds per arm (SQP: {settings['sqp_seeds']}, NSGA-II: {settings['nsga2_seeds']}"
+        + ("" if settings["smoke"] else ", both too slow for 100 on this machine")
+        + "; horizon variant: "
         f"{settings['variant_seeds']}, its SQP: {settings['variant_sqp_seeds']}), overrides {settings['extra'] or 'none'}, "
         f"{settings['jobs']} parallel jobs on {settings['machine']}"
         + (f"; the sweeps took {total / 60:.1f} min ({', '.join(f'{k} {v / 60:.1f}' for k, v in timings.items())})." if timings else "."),
@@ -164,7 +237,7 @@ def write_reproduction(out: Path, names: list[str], timings: dict[str, float], s
         "",
     ]
     path = out / "REPRODUCTION.md"
-    path.write_text("\n".join(header + sections), encoding="utf-8")
+    path.write_text("\n".join(header + [discussion_section(out)] + sections), encoding="utf-8")
     return path
 
 

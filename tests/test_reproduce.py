@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pandas as pd
 import pytest
 
@@ -19,8 +21,10 @@ def test_smoke_reproduction_succeeds(smoke):
     out, result = smoke
     assert result.returncode == 0, result.stdout + result.stderr
     text = (out / "REPRODUCTION.md").read_text()
-    for title in ("Table 2", "Table 3", "Figure 11", "Table 5", "Table 6"):
+    for title in ("Table 2", "Table 3", "Figure 11", "Table 5", "Table 6", "Why our numbers differ"):
         assert f"## {title}" in text
+    assert "nan" not in text.split("## Why our numbers differ")[1].split("## ")[0]
+    assert set(json.loads((out / "timings.json").read_text())) == {"table2", "table3", "fig11", "table5", "table5_horizon50"}
     assert text.count("| holds |") + text.count("| does not hold |") + text.count("| not judged |") >= 8
 
 
