@@ -288,6 +288,13 @@ def penalty(G: np.ndarray, p_f: float, H: np.ndarray | None = None, p_g: float =
     return rho
 
 
+def penalized(F: np.ndarray, G: np.ndarray, p_f: float) -> np.ndarray:
+    """Eq. 43: every objective plus the penalty ``rho`` of the inequality constraints ``G``."""
+    if G.shape[1] == 0:
+        return F
+    return F + penalty(G, p_f)[:, None]
+
+
 # ---------------------------------------------------------------------------------------------- grid
 @lru_cache(maxsize=64)
 def _steps(n_edges: int) -> np.ndarray:

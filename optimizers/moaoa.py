@@ -43,7 +43,7 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.checks import require, require_probability
-from optimizers.archive import GridArchive, inverse_power_weight, penalty, select_leaders
+from optimizers.archive import GridArchive, inverse_power_weight, penalized, select_leaders
 
 _EPS = np.finfo(float).eps  # MATLAB's eps, keeps the division operator finite when MOP = 0
 
@@ -107,11 +107,6 @@ class MOAOA:
         self.gamma = float(gamma)
         self.penalty = float(penalty)
 
-    def _compared(self, F: np.ndarray, G: np.ndarray) -> np.ndarray:
-        if G.shape[1] == 0:
-            return F
-        return F + penalty(G, self.penalty)[:, None]
-
     def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
         n, d, T = self.pop_size, problem.n_var, self.n_iter
         xl, xu = problem.xl, problem.xu
@@ -121,7 +116,7 @@ class MOAOA:
         X = xl + rng.random((n, d)) * (xu - xl)
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.grid_alpha, self.gamma)
-        archive.start(X, self._compared(F, G), F, G)
+        archive.start(X, penalized(F, G, self.penalty), F, G)
 
         for t in range(1, T + 1):
             mop = 1.0 - t ** (1.0 / self.alpha) / T ** (1.0 / self.alpha)
@@ -132,6 +127,6 @@ class MOAOA:
             shifted = np.where(r3 > 0.5, L - mop * span, L + mop * span)
             X = np.clip(np.where(r1 < moa, scaled, shifted), xl, xu)
             F, G = problem.evaluate(X)
-            archive.update(X, self._compared(F, G), F, G, rng)
+            archive.update(X, penalized(F, G, self.penalty), F, G, rng)
 
         return Front(archive.X.copy(), archive.F.copy(), archive.G.copy())

@@ -44,7 +44,7 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.checks import require
-from optimizers.archive import GridArchive, inverse_power_weight, penalty, select_leaders
+from optimizers.archive import GridArchive, inverse_power_weight, penalized, select_leaders
 
 
 class NCMOGWO:
@@ -90,12 +90,6 @@ class NCMOGWO:
         self.gamma = float(gamma)
         self.penalty = float(penalty)
 
-    def _compared(self, F: np.ndarray, G: np.ndarray) -> np.ndarray:
-        """Eq. 43: every objective plus the penalty ``rho``."""
-        if G.shape[1] == 0:
-            return F
-        return F + penalty(G, self.penalty)[:, None]
-
     def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
         n, d, T = self.pop_size, problem.n_var, self.n_iter
         xl, xu = problem.xl, problem.xu
@@ -104,7 +98,7 @@ class NCMOGWO:
         X = xl + rng.random((n, d)) * (xu - xl)
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.alpha, self.gamma)
-        archive.start(X, self._compared(F, G), F, G)
+        archive.start(X, penalized(F, G, self.penalty), F, G)
 
         for t in range(1, T + 1):
             a = 2.0 - 2.0 * t / T
@@ -115,6 +109,6 @@ class NCMOGWO:
             A[:, 1:, :] = 2.0 * a * rng.random((n, 2, 1)) - a
             X = np.clip((L - A * np.abs(C * L - X[:, None, :])).mean(axis=1), xl, xu)
             F, G = problem.evaluate(X)
-            archive.update(X, self._compared(F, G), F, G, rng)
+            archive.update(X, penalized(F, G, self.penalty), F, G, rng)
 
         return Front(archive.X.copy(), archive.F.copy(), archive.G.copy())
