@@ -160,6 +160,21 @@ def _paper(table: int, group: str, metric: str, statistic: str = "mean") -> floa
     return float(row[statistic].iloc[0]) if len(row) else float("nan")
 
 
+def _phase_rmse(runs: pd.DataFrame, optimizer: str, split_s: float) -> tuple[float, float]:
+    """Mean over runs of the position RMSE before and after ``split_s`` seconds, from the traces."""
+    before, after = [], []
+    for path in runs.loc[runs["optimizer"] == optimizer, "path"] if len(runs) else []:
+        trace = Path(path) / "trace.csv"  # path: the job directory
+        if not trace.exists():
+            continue
+        t, error = pd.read_csv(trace, usecols=["t", "pos_err"]).to_numpy().T
+        early = t < split_s
+        if early.any() and (~early).any():
+            before.append(np.sqrt(np.mean(error[early] ** 2)))
+            after.append(np.sqrt(np.mean(error[~early] ** 2)))
+    return (float(np.mean(before)), float(np.mean(after))) if before else (float("nan"), float("nan"))
+
+
 def discussion_section(out: Path) -> str:
     """Why our numbers differ from the paper's, with the figures of this run that show it."""
     table5, variant = _ok_runs(out, "table5"), _ok_runs(out, "table5_horizon50")
@@ -167,6 +182,8 @@ def discussion_section(out: Path) -> str:
     ours = lambda runs, metric, how="mean", **w: _statistic(runs, metric, how, **w)  # noqa: E731
     nc = {"optimizer": "ncmogwo"}
     r_safe = ours(table5, "problem.r_safe", **nc)
+    split_s = 20.0  # about when the approach under min f1 ends and TCM takes over (R_switch)
+    (early1, late1), (early50, late50) = _phase_rmse(table5, "ncmogwo", split_s), _phase_rmse(variant, "ncmogwo", split_s)
     lines = [
         "## Why our numbers differ from the paper's", "",
         "What the evidence of this run shows, for NCMOGWOA unless stated (`docs/bearing_only.md` has the "
@@ -175,12 +192,21 @@ def discussion_section(out: Path) -> str:
         f"objective f1 hardly varies across the front and TCM all but minimises f2 (fly tangentially): the "
         f"UAV's closest approach is {ours(table5, 'min_range', **nc):.0f} m on average (R_safe = {r_safe:.0f} m), "
         f"so it never reaches the paper's orbit at R_safe (its Figure 8). With a 5 s horizon "
-        f"(`problem.horizon=50`) the closest approach is {ours(variant, 'min_range', **nc):.0f} m and pos_rmse "
+        f"(`problem.horizon=50`) the closest approach is {ours(variant, 'min_range', **nc):.0f} m"
+        + (" (below R_safe: the range constraint holds the planner's predicted range, which carries the "
+           "estimate's error; finding 4 of `docs/bearing_only.md`)" if ours(variant, "min_range", **nc) < r_safe else "")
+        + f" and pos_rmse "
         f"{ours(variant, 'pos_rmse', **nc):.1f} m instead of {ours(table5, 'pos_rmse', **nc):.1f} m "
-        f"(paper: {_paper(5, 'ncmogwo', 'pos_rmse'):.1f} m). The horizon is not stated in the paper.",
+        f"(paper: {_paper(5, 'ncmogwo', 'pos_rmse'):.1f} m). The horizon is not stated in the paper. It changes "
+        f"the orbit, not the approach, and pos_rmse is dominated by the approach: the position RMSE over the "
+        f"first {split_s:.0f} s is {early1:.1f} m (one step) and {early50:.1f} m (50 steps), after it "
+        f"{late1:.1f} m and {late50:.1f} m; final error {ours(table5, 'final_pos_err', **nc):.1f} m and "
+        f"{ours(variant, 'final_pos_err', **nc):.1f} m.",
         f"2. **The bias prior is tight and wrong.** P0 gives the bias a 0.1 deg standard deviation, the true "
         f"bias is 3 deg and the initial estimate 0 (the SPEC's reading of the paper's b0): the filter trusts its "
-        f"prior and the bias estimate moves slowly, bias_rmse_deg {ours(table5, 'bias_rmse_deg', **nc):.2f} "
+        f"prior and the bias estimate moves slowly, so during the approach the estimate follows the biased "
+        f"bearings (3 deg at 600 m is 31 m across the line of sight), and bias_rmse_deg is "
+        f"{ours(table5, 'bias_rmse_deg', **nc):.2f} "
         f"against the paper's {_paper(5, 'ncmogwo', 'bias_rmse_deg'):.2f}. The paper's printed b0 = 3 deg would "
         f"make the bias error nearly zero; neither matches, so its actual prior is unknown.",
         f"3. **Our runs vary far less between seeds.** The standard deviation of pos_rmse over seeds is "
