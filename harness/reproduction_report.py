@@ -216,7 +216,7 @@ def discussion_section(out: Path) -> str:
         f"as large as the mean suggests randomised initial conditions the paper does not state. With our small "
         f"spread, small differences between arms are significant, so our marks are not comparable to the "
         f"paper's verdicts.",
-        f"4. **Tables 3 and Figure 11 select by TCM from the first step**, and TCM keeps the UAV far out: closest "
+        f"4. **Table 3 and Figure 11 select by TCM from the first step**, and TCM keeps the UAV far out: closest "
         f"approach {ours(table3, 'min_range'):.0f} m in Table 3's runs, far from the spiral and orbit of the "
         f"paper's figures; there a fixed delta changes little (pos_rmse "
         + "/".join(f"{ours(table3, 'pos_rmse', problem__delta=d):.2f}" for d in (0.06, 0.08, 0.1))
@@ -227,7 +227,8 @@ def discussion_section(out: Path) -> str:
         f"unobservable case needs an unbiased planner bearing.",
         f"6. **GD and IGD are on another scale.** Same formula as the paper (`sqrt(sum d^2) / n`), but against "
         f"our per-step reference front (a dense grid of the step problem), which is small in objective space: "
-        f"GD {ours(table5, 'gd', **nc):.2g} against the paper's {_paper(6, 'ncmogwo', 'gd'):.2f}. The paper "
+        f"GD {ours(table5, 'gd', **nc):.2g} against the paper's {_paper(6, 'ncmogwo', 'gd'):.2f}; the scale "
+        f"grows with the horizon (GD {ours(variant, 'gd', **nc):.2g} at 50 steps), as the front spreads. The paper "
         f"states neither its reference set nor a normalisation, so only the order of the arms can be compared.",
         "",
     ]
