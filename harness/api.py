@@ -22,6 +22,21 @@ import numpy as np
 import pandas as pd
 
 
+def validated_bounds(n_var: int, xl, xu) -> tuple[np.ndarray, np.ndarray]:
+    """``xl, xu`` as float arrays of ``n_var`` finite entries with ``xl <= xu``; ValueError naming the fault."""
+    xl = np.asarray(xl, dtype=float).reshape(-1)
+    xu = np.asarray(xu, dtype=float).reshape(-1)
+    if xl.shape != (n_var,) or xu.shape != (n_var,):
+        raise ValueError(f"xl and xu must have {n_var} entries, got {xl.size} and {xu.size}")
+    if not (np.all(np.isfinite(xl)) and np.all(np.isfinite(xu))):
+        raise ValueError("xl and xu must be finite")
+    bad = np.flatnonzero(xl > xu)
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"empty bounds: xl[{i}] = {xl[i]:g} > xu[{i}] = {xu[i]:g}")
+    return xl, xu
+
+
 class MOProblem(abc.ABC):
     """A box-bounded multi-objective problem evaluated on a whole population at once.
 
@@ -29,18 +44,9 @@ class MOProblem(abc.ABC):
     """
 
     def __init__(self, n_var: int, n_obj: int, n_ieq: int, xl, xu):
-        xl = np.asarray(xl, dtype=float).reshape(-1)
-        xu = np.asarray(xu, dtype=float).reshape(-1)
         if n_var < 1 or n_obj < 1 or n_ieq < 0:
             raise ValueError(f"n_var and n_obj must be >= 1 and n_ieq >= 0, got {n_var}, {n_obj}, {n_ieq}")
-        if xl.shape != (n_var,) or xu.shape != (n_var,):
-            raise ValueError(f"xl and xu must have {n_var} entries, got {xl.size} and {xu.size}")
-        if not (np.all(np.isfinite(xl)) and np.all(np.isfinite(xu))):
-            raise ValueError("xl and xu must be finite")
-        bad = np.flatnonzero(xl > xu)
-        if bad.size:
-            i = int(bad[0])
-            raise ValueError(f"empty bounds: xl[{i}] = {xl[i]:g} > xu[{i}] = {xu[i]:g}")
+        xl, xu = validated_bounds(n_var, xl, xu)
         self.n_var = int(n_var)
         self.n_obj = int(n_obj)
         self.n_ieq = int(n_ieq)

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from harness.api import MOProblem
+from harness.api import MOProblem, validated_bounds
 
 from .cbf import cbf_margin
 from .geometry import wrap
@@ -52,10 +52,10 @@ class StepSettings:
             xl, xu = [self.v_min, self.omega_min, self.delta_min], [self.v_max, self.omega_max, self.delta_max]
         else:
             xl, xu = [self.v_min, self.omega_min], [self.v_max, self.omega_max]
-        # MOProblem validates sizes and bounds once, here
-        template = _Bounds(len(xl), xl, xu)
-        object.__setattr__(self, "xl", template.xl)
-        object.__setattr__(self, "xu", template.xu)
+        # validated once, here, not for each step's problem
+        xl, xu = validated_bounds(len(xl), xl, xu)
+        object.__setattr__(self, "xl", xl)
+        object.__setattr__(self, "xu", xu)
 
     @property
     def n_var(self) -> int:
@@ -65,14 +65,6 @@ class StepSettings:
     def front_delta(self) -> float:
         """The delta at which the reference front is exact: the largest allowed, or the fixed value."""
         return self.delta_max if self.fixed_delta is None else self.fixed_delta
-
-
-class _Bounds(MOProblem):
-    def __init__(self, n_var, xl, xu):
-        super().__init__(n_var, 2, 2, xl, xu)
-
-    def evaluate(self, X):  # pragma: no cover - never evaluated
-        raise NotImplementedError
 
 
 class StepProblem(MOProblem):
