@@ -182,7 +182,8 @@ def discussion_section(out: Path) -> str:
     ours = lambda runs, metric, how="mean", **w: _statistic(runs, metric, how, **w)  # noqa: E731
     nc = {"optimizer": "ncmogwo"}
     r_safe = ours(table5, "problem.r_safe", **nc)
-    split_s = 20.0  # about when the approach under min f1 ends and TCM takes over (R_switch)
+    # about when the approach under min f1 ends and TCM takes over (R_switch); halfway in short episodes
+    split_s = min(20.0, ours(table5, "problem.duration", **nc) / 2)
     (early1, late1), (early50, late50) = _phase_rmse(table5, "ncmogwo", split_s), _phase_rmse(variant, "ncmogwo", split_s)
     lines = [
         "## Why our numbers differ from the paper's", "",

@@ -78,7 +78,7 @@ def test_ctrl_c_leaves_only_complete_records_and_the_rerun_finishes(tmp_path):
         time.sleep(0.05)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=60)
-    assert process.returncode == 130
+    assert process.returncode == 130, stderr[-2000:]
     assert "Traceback" not in stderr
     assert "interrupted" in stderr.splitlines()[-1]
     done = _records(tmp_path / "s")
