@@ -142,7 +142,7 @@ def _ok_runs(out: Path, sweep: str) -> pd.DataFrame:
     return table[table["status"] == "ok"] if len(table) else table
 
 
-def _statistic(runs: pd.DataFrame, metric: str, how: str = "mean", **where) -> float:
+def _stat(runs: pd.DataFrame, metric: str, how: str = "mean", **where) -> float:
     """``how`` of ``metric`` over the runs matching ``where`` (config keys with dots as ``__``); NaN if none."""
     for key, value in where.items():
         column = key.replace("__", ".")
@@ -179,11 +179,11 @@ def discussion_section(out: Path) -> str:
     """Why our numbers differ from the paper's, with the figures of this run that show it."""
     table5, variant = _ok_runs(out, "table5"), _ok_runs(out, "table5_horizon50")
     table3, fig11 = _ok_runs(out, "table3"), _ok_runs(out, "fig11")
-    ours = lambda runs, metric, how="mean", **w: _statistic(runs, metric, how, **w)  # noqa: E731
     nc = {"optimizer": "ncmogwo"}
-    r_safe = ours(table5, "problem.r_safe", **nc)
+    r_safe = _stat(table5, "problem.r_safe", **nc)
+    closest, closest_variant = _stat(table5, "min_range", **nc), _stat(variant, "min_range", **nc)
     # about when the approach under min f1 ends and TCM takes over (R_switch); halfway in short episodes
-    split_s = min(20.0, ours(table5, "problem.duration", **nc) / 2)
+    split_s = min(20.0, _stat(table5, "problem.duration", **nc) / 2)
     (early1, late1), (early50, late50) = _phase_rmse(table5, "ncmogwo", split_s), _phase_rmse(variant, "ncmogwo", split_s)
     lines = [
         "## Why our numbers differ from the paper's", "",
@@ -191,45 +191,45 @@ def discussion_section(out: Path) -> str:
         "single-run analysis behind each point). None of these is tuned away: the defaults are the SPEC's.", "",
         f"1. **The planning horizon decides the geometry.** With the SPEC's one-step (0.1 s) problem, the range "
         f"objective f1 hardly varies across the front and TCM all but minimises f2 (fly tangentially): the "
-        f"UAV's closest approach is {ours(table5, 'min_range', **nc):.0f} m on average (R_safe = {r_safe:.0f} m), "
+        f"UAV's closest approach is {closest:.0f} m on average (R_safe = {r_safe:.0f} m), "
         f"so it never reaches the paper's orbit at R_safe (its Figure 8). With a 5 s horizon "
-        f"(`problem.horizon=50`) the closest approach is {ours(variant, 'min_range', **nc):.0f} m"
+        f"(`problem.horizon=50`) the closest approach is {closest_variant:.0f} m"
         + (" (below R_safe: the range constraint holds the planner's predicted range, which carries the "
-           "estimate's error; finding 4 of `docs/bearing_only.md`)" if ours(variant, "min_range", **nc) < r_safe else "")
+           "estimate's error; finding 4 of `docs/bearing_only.md`)" if closest_variant < r_safe else "")
         + f" and pos_rmse "
-        f"{ours(variant, 'pos_rmse', **nc):.1f} m instead of {ours(table5, 'pos_rmse', **nc):.1f} m "
+        f"{_stat(variant, 'pos_rmse', **nc):.1f} m instead of {_stat(table5, 'pos_rmse', **nc):.1f} m "
         f"(paper: {_paper(5, 'ncmogwo', 'pos_rmse'):.1f} m). The horizon is not stated in the paper. It changes "
         f"the orbit, not the approach, and pos_rmse is dominated by the approach: the position RMSE over the "
         f"first {split_s:.0f} s is {early1:.1f} m (one step) and {early50:.1f} m (50 steps), after it "
-        f"{late1:.1f} m and {late50:.1f} m; final error {ours(table5, 'final_pos_err', **nc):.1f} m and "
-        f"{ours(variant, 'final_pos_err', **nc):.1f} m.",
+        f"{late1:.1f} m and {late50:.1f} m; final error {_stat(table5, 'final_pos_err', **nc):.1f} m and "
+        f"{_stat(variant, 'final_pos_err', **nc):.1f} m.",
         f"2. **The bias prior is tight and wrong.** P0 gives the bias a 0.1 deg standard deviation, the true "
         f"bias is 3 deg and the initial estimate 0 (the SPEC's reading of the paper's b0): the filter trusts its "
         f"prior and the bias estimate moves slowly, so during the approach the estimate follows the biased "
         f"bearings (3 deg at 600 m is 31 m across the line of sight), and bias_rmse_deg is "
-        f"{ours(table5, 'bias_rmse_deg', **nc):.2f} "
+        f"{_stat(table5, 'bias_rmse_deg', **nc):.2f} "
         f"against the paper's {_paper(5, 'ncmogwo', 'bias_rmse_deg'):.2f}. The paper's printed b0 = 3 deg would "
         f"make the bias error nearly zero; neither matches, so its actual prior is unknown.",
         f"3. **Our runs vary far less between seeds.** The standard deviation of pos_rmse over seeds is "
-        f"{ours(table5, 'pos_rmse', 'std', **nc):.1f} m against the paper's "
+        f"{_stat(table5, 'pos_rmse', 'std', **nc):.1f} m against the paper's "
         f"{_paper(5, 'ncmogwo', 'pos_rmse', 'std'):.1f} m: here a seed changes only the measurement noise and the "
         f"optimizer's random numbers, while the initial state and estimate are the SPEC's fixed values. A spread "
         f"as large as the mean suggests randomised initial conditions the paper does not state. With our small "
         f"spread, small differences between arms are significant, so our marks are not comparable to the "
         f"paper's verdicts.",
         f"4. **Table 3 and Figure 11 select by TCM from the first step**, and TCM keeps the UAV far out: closest "
-        f"approach {ours(table3, 'min_range'):.0f} m in Table 3's runs, far from the spiral and orbit of the "
+        f"approach {_stat(table3, 'min_range'):.0f} m in Table 3's runs, far from the spiral and orbit of the "
         f"paper's figures; there a fixed delta changes little (pos_rmse "
-        + "/".join(f"{ours(table3, 'pos_rmse', problem__delta=d):.2f}" for d in (0.06, 0.08, 0.1))
+        + "/".join(f"{_stat(table3, 'pos_rmse', problem__delta=d):.2f}" for d in (0.06, 0.08, 0.1))
         + " m at delta 0.06/0.08/0.10).",
         f"5. **theta0 = 45 deg is singular only at the start.** The median number of unobservable steps at 45 deg "
-        f"is {ours(fig11, 'unobservable_steps', 'median', problem__theta0=45):.0f}: the planner's bearing carries "
+        f"is {_stat(fig11, 'unobservable_steps', 'median', problem__theta0=45):.0f}: the planner's bearing carries "
         f"the bias error, so the first control already turns the UAV off the line of sight. The paper's "
         f"unobservable case needs an unbiased planner bearing.",
         f"6. **GD and IGD are on another scale.** Same formula as the paper (`sqrt(sum d^2) / n`), but against "
         f"our per-step reference front (a dense grid of the step problem), which is small in objective space: "
-        f"GD {ours(table5, 'gd', **nc):.2g} against the paper's {_paper(6, 'ncmogwo', 'gd'):.2f}; the scale "
-        f"grows with the horizon (GD {ours(variant, 'gd', **nc):.2g} at 50 steps), as the front spreads. The paper "
+        f"GD {_stat(table5, 'gd', **nc):.2g} against the paper's {_paper(6, 'ncmogwo', 'gd'):.2f}; the scale "
+        f"grows with the horizon (GD {_stat(variant, 'gd', **nc):.2g} at 50 steps), as the front spreads. The paper "
         f"states neither its reference set nor a normalisation, so only the order of the arms can be compared.",
         "",
     ]
