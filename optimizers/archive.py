@@ -20,30 +20,36 @@ Readings and deviations, shared by all callers:
   (``find(c < Upper, 1)`` in both references), so a value equal to an edge belongs to the cell above it.
 - Roulette selection picks the first index whose cumulative weight exceeds ``u * total`` for a uniform
   ``u in [0, 1)`` (the references: ``find(r <= cumsum(p), 1)``); entries of weight 0 are never picked.
+- Cell weights are functions of the member count (:class:`CellWeight`) and are handled as logarithms: a
+  wheel's weights are ``f(n_c) / max f`` over its occupied cells, so no pressure and no count overflows
+  them or leaves every cell at weight 0 (``exp(-beta n)`` with hundreds of members in a cell).
 - Dominance filtering keeps *weakly* non-dominated rows, as the references' ``Dominates`` (``all(<=) and
   any(<)``) does: two members with equal objectives both stay. Exact duplicate decision vectors are
   dropped (first kept). The references keep them; we drop them because a duplicate adds no information,
   takes an archive slot and inflates its cell's count, and because MOGWO's "leaders 2 and 3 differ from
   the earlier leaders' positions" rule is undefined when every member sits at the same position.
 - Deleting ``k`` members one at a time by roulette over cells (weight ``f(n_c)``, counts updated after
-  each deletion) and then a uniform member of the chosen cell is done in one vectorised pass, by the
-  exact continuous-time form of that chain (competing exponential clocks): cell ``c`` fires at rate
+  each deletion) and then a uniform member of the chosen cell is done in one pass, by the exact
+  continuous-time form of that chain (competing exponential clocks): cell ``c`` fires at rate
   ``f(n_c)``, its count dropping by one at each firing, independently of the other cells, and the first
   ``k`` firings over all cells are the ``k`` deletions. Which cell fires next is then ``c`` with
   probability ``f(n_c) / sum f``, as in the roulette, and it is a uniform member of ``c``. Each member
   draws one ``Exp(1)`` threshold; the members of a cell leave it in the order of their thresholds on a
   common clock (per member ``f(m) / m`` while ``m`` are left). The same distribution as the sequential
-  loop, with one random number per member instead of one per deletion plus one per member.
+  loop, with one random number per member instead of one per deletion plus one per member. The firing
+  times are summed as logarithms: with exponential weights the clocks of a crowded and a sparse cell run
+  at rates ``e^800`` apart at population 400, beyond the range of a float.
 
 Speed: the archives are small (at most a few hundred rows, usually two objectives) and every function
-here runs ten times per optimizer call, so the code avoids per-call overheads that dominate at this size:
-``np.unique``, reductions along an axis, Python loops over members or deletions, moocore's per-call cost
-(two objectives use the exact sort-based test of :func:`harness.dominance.nondominated_mask`).
+here runs ten times per optimizer call, so at this size numpy's per-call dispatch, not arithmetic, would be
+the cost. Each operator is therefore one compiled kernel (:mod:`optimizers.archive_kernels`, numba, loaded
+on first use); the functions here check and convert their inputs and call it. Two objectives are filtered
+inside the kernels by the compiled sort of :func:`harness.dominance.nondominated_mask`; more objectives, or
+NaN, by that function itself (moocore).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -52,115 +58,93 @@ import numpy as np
 from harness.api import violation
 from harness.dominance import nondominated_mask
 
-#: a function from cell member counts (float array) to non-negative roulette weights
-CellWeight = Callable[[np.ndarray], np.ndarray]
+#: an empty mask: "filter in the kernel"
+NO_MASK = np.zeros(0, dtype=bool)
+
+
+def kernels():
+    """:mod:`optimizers.archive_kernels`, imported (with numba) on first use."""
+    from optimizers import archive_kernels
+
+    return archive_kernels
+
+
+def _floats(A) -> np.ndarray:
+    return np.ascontiguousarray(A, dtype=float)
 
 
 # ---------------------------------------------------------------------------------------------- weights
-def _inverse_power(beta: float, counts: np.ndarray) -> np.ndarray:
-    out = np.zeros_like(counts, dtype=float)
-    occupied = counts > 0
-    out[occupied] = counts[occupied] ** (-beta)
-    return out
-
-
-def _power(gamma: float, counts: np.ndarray) -> np.ndarray:
-    return np.where(counts > 0, np.asarray(counts, dtype=float) ** gamma, 0.0)
-
-
-def _exp(pressure: float, counts: np.ndarray) -> np.ndarray:
-    counts = np.asarray(counts, dtype=float)
-    occupied = counts > 0
-    if not occupied.any():
-        return np.zeros_like(counts)
-    exponent = np.where(occupied, pressure * counts, -np.inf)
-    return np.exp(exponent - exponent.max(axis=-1, keepdims=True))
-
-
-_FORMULAS = {"inverse_power": _inverse_power, "power": _power, "exp": _exp}
-
-
 @dataclass(frozen=True)
-class _CountWeight:
-    """A :data:`CellWeight` given by a formula and its parameter (compared by value, picklable)."""
+class CellWeight:
+    """A cell's roulette weight as a function of its member count ``n >= 1`` (empty cells weigh 0):
+    ``inverse_power`` ``n ** -p``, ``power`` ``n ** p`` or ``exp`` ``exp(p n)``, with ``p = parameter``."""
 
     kind: str
     parameter: float
 
-    def __call__(self, counts: np.ndarray) -> np.ndarray:
-        return _FORMULAS[self.kind](self.parameter, counts)
+    def __post_init__(self):
+        if self.kind not in ("inverse_power", "power", "exp"):
+            raise ValueError(f"unknown cell weight {self.kind!r}")
 
+    def log(self, counts) -> np.ndarray:
+        """``log f(n)`` of each count (``-inf`` for 0)."""
+        counts = np.asarray(counts, dtype=float)
+        occupied = counts > 0
+        out = np.full(counts.shape, -np.inf)
+        if self.kind == "exp":
+            out[occupied] = self.parameter * counts[occupied]
+        else:
+            sign = -1.0 if self.kind == "inverse_power" else 1.0
+            out[occupied] = sign * self.parameter * np.log(counts[occupied])
+        return out
 
-@lru_cache(maxsize=1024)
-def _cached_tables(weight: _CountWeight, max_count: int) -> tuple[np.ndarray, np.ndarray]:
-    tables = _make_tables(weight, max_count)
-    for table in tables:
-        table.flags.writeable = False
-    return tables
-
-
-def _make_tables(weight: CellWeight, max_count: int) -> tuple[np.ndarray, np.ndarray]:
-    table = np.asarray(weight(np.arange(max_count + 1, dtype=float)), dtype=float)
-    lost = np.zeros_like(table)
-    np.subtract(table[1:], table[:-1], out=lost[1:])  # lost[n]: f(n) - f(n - 1)
-    return table, lost
-
-
-def _tables(weight: CellWeight, max_count: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(f(0 .. max_count), f(n) - f(n - 1))``: the weight of every count up to ``max_count``, and what a
-    cell of ``n`` loses when one member goes. The weights depend on the count alone, so callers
-    tabulate them once per call; those of the weights made here are tabulated once per size for good."""
-    if isinstance(weight, _CountWeight):
-        return _cached_tables(weight, int(max_count))
-    return _make_tables(weight, int(max_count))
+    def __call__(self, counts) -> np.ndarray:
+        """The weights of ``counts`` relative to the largest of them (a common factor cancels in a roulette)."""
+        log = self.log(counts)
+        if not np.isfinite(log).any():
+            return np.zeros(log.shape)
+        return np.exp(log - log.max())
 
 
 def inverse_power_weight(beta: float) -> CellWeight:
-    """MOGWO's leader weight ``n_c ** -beta`` (crowded cells are chosen less); empty cells weigh 0."""
-    return _CountWeight("inverse_power", float(beta))
+    """MOGWO's leader weight ``n_c ** -beta`` (crowded cells are chosen less)."""
+    return CellWeight("inverse_power", float(beta))
 
 
 def power_weight(gamma: float) -> CellWeight:
-    """MOGWO's deletion weight ``n_c ** gamma`` (crowded cells lose members first); empty cells weigh 0."""
-    return _CountWeight("power", float(gamma))
+    """MOGWO's deletion weight ``n_c ** gamma`` (crowded cells lose members first)."""
+    return CellWeight("power", float(gamma))
 
 
 def exp_weight(pressure: float) -> CellWeight:
-    """Yarpiz MOPSO's weights ``exp(pressure * n_c)``: ``-beta`` for leaders, ``+gamma`` for deletion.
-
-    Computed relative to the largest exponent (a common factor cancels in the roulette), so it cannot
-    overflow; empty cells weigh 0.
-    """
-    return _CountWeight("exp", float(pressure))
+    """Yarpiz MOPSO's weights ``exp(pressure * n_c)``: ``-beta`` for leaders, ``+gamma`` for deletion."""
+    return CellWeight("exp", float(pressure))
 
 
-# ---------------------------------------------------------------------------------------------- roulette
-def roulette(weights: np.ndarray, u: np.ndarray | float) -> np.ndarray:
-    """Roulette-wheel pick: the first index whose cumulative weight exceeds ``u * total``.
+@lru_cache(maxsize=256)
+def log_weights(weight: CellWeight, max_count: int) -> np.ndarray:
+    """``log f(n)`` for ``n = 0 .. max_count``, what the leader kernels take (read-only, cached)."""
+    table = weight.log(np.arange(int(max_count) + 1))
+    table.flags.writeable = False
+    return table
 
-    ``weights (K,)`` with scalar or ``(m,)`` ``u``, or ``weights (m, K)`` (one wheel per row) with
-    ``u (m,)``; ``u`` uniform in ``[0, 1)``. Each row needs a positive total. Returns int indices.
-    """
-    weights = np.asarray(weights, dtype=float)
-    u = np.asarray(u, dtype=float)
-    cumulative = np.cumsum(weights, axis=-1)
-    target = u * cumulative[..., -1]
-    if weights.ndim == 1:
-        index = cumulative.searchsorted(target, side="right")
-    else:
-        index = (cumulative <= target[..., None]).sum(axis=-1)
-    # u * total can round up to the total, which points past the end: take the last index with weight
-    past = index >= weights.shape[-1]
-    if np.any(past):
-        last = weights.shape[-1] - 1 - np.argmax(weights[..., ::-1] > 0, axis=-1)
-        index = np.where(past, last, index)
-    return index
+
+@lru_cache(maxsize=256)
+def log_time_per_unit(weight: CellWeight, max_count: int) -> np.ndarray:
+    """``log(m / f(m))`` for ``m = 0 .. max_count`` (``m = 0`` is never used), what the deletion kernel
+    takes: the time a member's clock needs per unit of its threshold while ``m`` members are left."""
+    m = np.arange(int(max_count) + 1, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        table = np.log(m) - weight.log(m)
+    table[0] = np.inf
+    table.flags.writeable = False
+    return table
 
 
 # ---------------------------------------------------------------------------------------------- dominance
 def dominates(Fa: np.ndarray, Fb: np.ndarray) -> np.ndarray:
     """Row-wise Pareto dominance of ``Fa[i]`` over ``Fb[i]`` (minimisation): ``all(<=) and any(<)``."""
-    return np.all(Fa <= Fb, axis=1) & np.any(Fa < Fb, axis=1)
+    return kernels().dominates(_floats(Fa), _floats(Fb))
 
 
 def constrained_dominates(Fa: np.ndarray, va: np.ndarray, Fb: np.ndarray, vb: np.ndarray) -> np.ndarray:
@@ -169,56 +153,32 @@ def constrained_dominates(Fa: np.ndarray, va: np.ndarray, Fb: np.ndarray, vb: np
     ``va, vb`` are total violations. Feasible beats infeasible; of two infeasible rows the smaller
     violation wins; of two feasible rows Pareto dominance decides.
     """
-    feasible_a, feasible_b = va <= 0, vb <= 0
-    both_feasible = feasible_a & feasible_b
-    return (both_feasible & dominates(Fa, Fb)) | (feasible_a & ~feasible_b) | (~feasible_a & ~feasible_b & (va < vb))
-
-
-def _all_columns(B: np.ndarray) -> np.ndarray:
-    """``B.all(axis=1)`` of a boolean matrix, without the reduction (slow on short rows) for a few columns."""
-    if B.shape[1] > 8:
-        return B.all(axis=1)
-    if B.shape[1] == 0:
-        return np.ones(len(B), dtype=bool)
-    out = B[:, 0].copy()
-    for j in range(1, B.shape[1]):
-        out &= B[:, j]
-    return out
+    return kernels().constrained_dominates(_floats(Fa), _floats(va), _floats(Fb), _floats(vb))
 
 
 def unique_rows_mask(X: np.ndarray) -> np.ndarray:
     """Mask keeping the first occurrence of each distinct row of ``X`` (original order preserved)."""
-    n = len(X)
-    keep = np.ones(n, dtype=bool)
-    if n < 2:
-        return keep
-    order = np.lexsort(X.T[::-1])  # stable: equal rows stay in ascending original index
-    ordered = X.take(order, axis=0)
-    repeat = _all_columns(ordered[1:] == ordered[:-1])
-    if repeat.any():
-        keep[order[1:][repeat]] = False
-    return keep
+    return kernels().unique_rows_mask(_floats(X))
 
 
 def archive_mask(X: np.ndarray, F: np.ndarray) -> np.ndarray:
     """Members of an archive candidate set: weakly non-dominated in ``F`` (ties kept), distinct in ``X``."""
-    mask = nondominated_mask(F, keep_duplicates=True)
-    idx = mask.nonzero()[0]
-    repeat = ~unique_rows_mask(X.take(idx, axis=0))
-    if repeat.any():
-        mask[idx[repeat]] = False
-    return mask
+    X, F = _floats(X), _floats(F)
+    mask, ok = kernels().archive_mask(X, F)
+    if ok:
+        return mask
+    return kernels().distinct_among(X, nondominated_mask(F, keep_duplicates=True))
 
 
 def constrained_archive_mask(X: np.ndarray, F: np.ndarray, v: np.ndarray) -> np.ndarray:
     """:func:`archive_mask` under the feasibility rule: among feasible rows if any, else among least-violating."""
-    feasible = v <= 0
-    if feasible.all():
-        return archive_mask(X, F)
-    best = 0.0 if feasible.any() else v.min()
-    candidates = (v <= best).nonzero()[0]
-    mask = np.zeros(len(F), dtype=bool)
-    mask[candidates[archive_mask(X.take(candidates, axis=0), F.take(candidates, axis=0))]] = True
+    X, F, v = _floats(X), _floats(F), _floats(v)
+    mask, ok = kernels().constrained_archive_mask(X, F, v)
+    if ok:
+        return mask
+    candidates = kernels().feasibility_candidates(v)
+    mask = np.zeros(len(v), dtype=bool)
+    mask[candidates[archive_mask(X[candidates], F[candidates])]] = True
     return mask
 
 
@@ -242,18 +202,11 @@ def penalized(F: np.ndarray, G: np.ndarray, p_f: float) -> np.ndarray:
 
 # ---------------------------------------------------------------------------------------------- grid
 @lru_cache(maxsize=64)
-def _steps(n_edges: int) -> np.ndarray:
+def grid_steps(n_edges: int) -> np.ndarray:
+    """Where a grid's ``n_edges`` edges sit in its inflated range, as fractions (read-only, cached)."""
     steps = np.linspace(0.0, 1.0, n_edges)
     steps.flags.writeable = False
     return steps
-
-
-@lru_cache(maxsize=64)
-def _places(n_obj: int, n_cells_per_obj: int) -> tuple[int, ...] | None:
-    # mixed-radix labels fit in int64 unless there are very many objectives
-    if n_obj * np.log2(n_cells_per_obj) < 62:
-        return tuple(int(n_cells_per_obj) ** j for j in range(n_obj))
-    return None
 
 
 class HypercubeGrid:
@@ -265,56 +218,24 @@ class HypercubeGrid:
     """
 
     def __init__(self, edges: np.ndarray):
-        self.edges = np.asarray(edges, dtype=float)  # (n_obj, n_edges), rows ascending
+        self.edges = _floats(edges)  # (n_obj, n_edges), rows ascending
         self.n_cells_per_obj = self.edges.shape[1] + 1
-        self._place = _places(self.edges.shape[0], self.n_cells_per_obj)
 
     @classmethod
     def build(cls, F: np.ndarray, n_edges: int, alpha: float) -> "HypercubeGrid":
-        if F.shape[1] <= 4:  # column by column: a reduction along an axis is slow on short rows
-            low = np.array([F[:, j].min() for j in range(F.shape[1])])
-            high = np.array([F[:, j].max() for j in range(F.shape[1])])
-        else:
-            low, high = F.min(axis=0), F.max(axis=0)
-        inflation = alpha * (high - low)
-        edges = (low - inflation)[:, None] + ((high - low) + 2 * inflation)[:, None] * _steps(n_edges)[None, :]
-        return cls(edges)
+        return cls(kernels().grid_edges(_floats(F), grid_steps(n_edges), float(alpha)))
 
     def subindex(self, F: np.ndarray) -> np.ndarray:
         """Per-objective cell index ``(n, n_obj)`` in ``0 .. n_edges``: the number of edges ``<=`` the value."""
-        out = np.empty(F.shape, dtype=np.int64)
-        for j in range(F.shape[1]):
-            out[:, j] = self.edges[j].searchsorted(F[:, j], side="right")
-        return out
+        return kernels().subindex(_floats(F), self.edges)
 
     def cell(self, F: np.ndarray) -> np.ndarray:
         """One integer label per point for its hypercube (equal labels = same hypercube).
 
-        Labels are comparable only among the points of one call when there are too many objectives for
-        mixed-radix labels (then they number the distinct sub-index rows).
+        Labels are mixed-radix numbers of the sub-indices (objective 0 the lowest digit); with too many
+        objectives for int64 they number the distinct sub-index rows, comparable only among one call's points.
         """
-        if self._place is None:
-            return np.unique(self.subindex(F), axis=0, return_inverse=True)[1].reshape(-1).astype(np.int64)
-        edges = self.edges
-        label = edges[0].searchsorted(F[:, 0], side="right").astype(np.int64, copy=False)
-        for j in range(1, F.shape[1]):
-            label += self._place[j] * edges[j].searchsorted(F[:, j], side="right")
-        return label
-
-
-def _grouped(ordered: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Of sorted cell labels: ``(head, start, counts)``, whether a position opens a cell, each cell's
-    first position and its member count; ``counts`` has one more entry, 0, for "past the last cell"."""
-    n = len(ordered)
-    head = np.empty(n, dtype=bool)
-    head[0] = True
-    np.not_equal(ordered[1:], ordered[:-1], out=head[1:])
-    start = head.nonzero()[0]
-    counts = np.empty(len(start) + 1, dtype=np.int64)
-    np.subtract(start[1:], start[:-1], out=counts[:-2])
-    counts[-2] = n - start[-1]
-    counts[-1] = 0
-    return head, start, counts
+        return kernels().cell_labels(_floats(F), self.edges)
 
 
 # ---------------------------------------------------------------------------------------------- selection
@@ -328,91 +249,16 @@ def select_leaders(
     (MOGWO: ``rep2``/``rep3``). As in MOGWO, the exclusion applies only while the archive has more than
     ``k - 1`` members; otherwise leader ``k`` is drawn from the whole archive.
 
-    Random numbers: per leader, ``n_draws`` uniforms for the cells, then ``n_draws`` for the members.
-    The roulette is the first cell whose cumulative weight exceeds ``u`` times the total. With exclusions
-    each searcher has its own wheel, which differs from the shared one only in its excluded members'
-    cells: it is searched on the shared cumulative weights, the target raised by the weight each excluded
-    cell has lost once the search is past it (rows whose rounding lands on an emptied cell or past the
-    end, which a change of the last bit can cause, are redone on their own wheel).
+    Random numbers: per leader, ``n_draws`` uniforms for the cells, then ``n_draws`` for the members. The
+    roulette is the first cell whose cumulative weight exceeds ``u`` times the total. With exclusions each
+    searcher has its own wheel, which differs from the shared one only in its excluded members' cells: it
+    is searched on the shared cumulative weights, the target raised by the weight each excluded cell has
+    lost once the search is past it (a search whose rounding lands on an emptied cell or past the end,
+    which a change of the last bit can cause, is redone on its own wheel).
     """
-    n_members = len(cells)
-    order = cells.argsort(kind="stable")  # archive members grouped by cell (cells in label order)
-    _, start, counts_or_none = _grouped(cells.take(order))
-    counts = counts_or_none[:-1]
-    n_cells = len(counts)
-    table, lost_at = _tables(weight, counts.max())
-    u = rng.random((n_leaders, 2, n_draws))  # (cell, member) uniforms per leader, in the per-leader order
-    cell_weights = table.take(counts)
-    cumulative = cell_weights.cumsum()
-    total = cumulative[-1]
-    # where u * total rounded up to the total points past the end: the last cell with weight
-    last = n_cells - 1 if cell_weights[-1] > 0 else (cell_weights > 0).nonzero()[0][-1]
-    positions, leader_cells = [], []  # of the leaders drawn so far: grouped positions and cells
-    for k in range(n_leaders):
-        u_cell, u_member = u[k, 0], u[k, 1]
-        if k == 0 or n_members <= k:
-            cell = cumulative.searchsorted(u_cell * total, side="right")
-            np.minimum(cell, last, out=cell)
-            chosen = start.take(cell)
-            chosen += (u_member * counts.take(cell)).astype(np.int64)
-        else:
-            excluded, excluded_cells = _ascending(positions, leader_cells)
-            # the weight each excluded member takes off its cell (one member at a time, in ascending order)
-            lost = [lost_at.take(counts.take(excluded_cells[0]))]
-            for i in range(1, k):
-                left = counts.take(excluded_cells[i])
-                for j in range(i):
-                    left -= excluded_cells[j] == excluded_cells[i]
-                lost.append(lost_at.take(left))
-            target = u_cell * (total - (lost[0] if k == 1 else sum(lost)))
-            cell = cumulative.searchsorted(target, side="right")
-            for i in range(k):
-                beyond = cell >= excluded_cells[i]
-                np.add(target, lost[i], out=target, where=beyond)
-                # past an excluded cell: the first cell from it on whose raised cumulative exceeds the target
-                np.maximum(cumulative.searchsorted(target, side="right"), excluded_cells[i], out=cell, where=beyond)
-            same = [cell == c for c in excluded_cells]
-            available = counts_or_none.take(cell)
-            for i in range(k):
-                available -= same[i]
-            redo = (available <= 0).nonzero()[0]
-            if redo.size:
-                cell[redo], available[redo] = _own_wheels(counts, table, [c[redo] for c in excluded_cells], u_cell[redo])
-                same = [cell == c for c in excluded_cells]
-            chosen = start.take(cell)
-            chosen += (u_member * available).astype(np.int64)
-            # skip over the excluded members of the chosen cell, in ascending grouped order
-            for i in range(k):
-                chosen += same[i] & (chosen >= excluded[i])
-        positions.append(chosen)
-        leader_cells.append(cell)
-    leaders = np.empty((n_draws, n_leaders), dtype=np.int64)
-    for k in range(n_leaders):
-        leaders[:, k] = order.take(positions[k])
-    return leaders
-
-
-def _ascending(positions: list[np.ndarray], cells: list[np.ndarray]) -> tuple[list[np.ndarray], list[np.ndarray]]:
-    """Per searcher, the grouped positions of its earlier leaders in ascending order, and their cells
-    (grouped order is by cell, so the cells ascend with the positions)."""
-    if len(positions) == 1:
-        return positions, cells
-    if len(positions) == 2:
-        return [np.minimum(*positions), np.maximum(*positions)], [np.minimum(*cells), np.maximum(*cells)]
-    P, C = np.column_stack(positions), np.column_stack(cells)
-    rank = P.argsort(axis=1)
-    P, C = np.take_along_axis(P, rank, axis=1), np.take_along_axis(C, rank, axis=1)
-    return list(P.T), list(C.T)
-
-
-def _own_wheels(counts, table, excluded_cells, u_cell) -> tuple[np.ndarray, np.ndarray]:
-    """The exact roulette on each row's own wheel (the counts without its excluded members)."""
-    rows = np.arange(len(u_cell))
-    available = np.tile(counts, (len(rows), 1))
-    for c in excluded_cells:
-        available[rows, c] -= 1  # one entry per row per pass, so no index repeats within a pass
-    cell = roulette(table[available], u_cell)
-    return cell, available[rows, cell]
+    cells = np.ascontiguousarray(cells, dtype=np.int64)
+    u = rng.random((n_leaders, 2, n_draws))
+    return kernels().select_leaders(cells, int(n_draws), int(n_leaders), log_weights(weight, len(cells)), u)
 
 
 def deletion_mask(cells: np.ndarray, n_delete: int, weight: CellWeight, rng: np.random.Generator) -> np.ndarray:
@@ -421,59 +267,25 @@ def deletion_mask(cells: np.ndarray, n_delete: int, weight: CellWeight, rng: np.
     Each deletion picks a cell with probability ``weight(n_c)`` over the current counts, then a uniform
     member of it (``DeleteFromRep.m``); the counts are updated after every deletion. Drawn as the first
     ``n_delete`` firings of independent cell clocks (see the module notes): one ``Exp(1)`` threshold per
-    member.
+    member, drawn only when there is a choice (``0 < n_delete < len(cells)``).
     """
+    cells = np.ascontiguousarray(cells, dtype=np.int64)
     n = len(cells)
-    keep = np.ones(n, dtype=bool)
-    if n_delete <= 0:
-        return keep
-    if n_delete >= n:
-        keep[:] = False
-        return keep
-    threshold = rng.standard_exponential(n)
-    order = np.lexsort((threshold, cells))  # by cell, and within a cell in the order its members leave
-    head, start, counts = _grouped(cells.take(order))
-    cell_of = head.cumsum()
-    cell_of -= 1
-    depth = np.arange(n)
-    depth -= start.take(cell_of)  # members of the cell gone before this one
-    left = counts.take(cell_of)
-    left -= depth  # members in the cell while this one's clock runs
-    ordered = threshold.take(order)
-    spacing = ordered.copy()
-    spacing[1:] -= ordered[:-1]
-    spacing[start] = ordered.take(start)
-    max_count = counts.max()
-    # each cell's firing times: a cumulative sum within the cell (a padded row per cell keeps the cells'
-    # sums apart, so that a slow cell's large times cannot swamp a fast one's)
-    padded = np.zeros((len(start), max_count))
-    flat = cell_of * max_count
-    flat += depth
-    spacing *= _time_per_unit(weight, max_count).take(left)
-    padded.ravel()[flat] = spacing
-    times = padded.cumsum(axis=1).ravel().take(flat)
-    gone = times.argpartition(n_delete - 1)[:n_delete]
-    keep[order.take(gone)] = False
-    return keep
+    threshold = rng.standard_exponential(n) if 0 < n_delete < n else np.zeros(n)
+    return kernels().deletion_mask(cells, int(n_delete), log_time_per_unit(weight, n), threshold)
 
 
-def _time_per_unit(weight: CellWeight, max_count: int) -> np.ndarray:
-    """Per count ``m``, the time a member's clock takes per unit of threshold, ``m / f(m)`` (``inf`` where
-    ``f(m) = 0``: such a cell never fires; ``m = 0`` is never used)."""
-    if isinstance(weight, _CountWeight):
-        return _cached_time_per_unit(weight, int(max_count))
-    m = np.arange(max_count + 1, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return m / _tables(weight, max_count)[0]
+class Tables:
+    """A weight's tables (:func:`log_weights` or :func:`log_time_per_unit`) for counts up to a size that
+    grows as an archive needs it, so that a hot loop looks them up without hashing."""
 
+    def __init__(self, tabulate, weight: CellWeight):
+        self.tabulate, self.weight, self.table = tabulate, weight, tabulate(weight, 0)
 
-@lru_cache(maxsize=1024)
-def _cached_time_per_unit(weight: _CountWeight, max_count: int) -> np.ndarray:
-    m = np.arange(max_count + 1, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        table = m / _cached_tables(weight, max_count)[0]
-    table.flags.writeable = False
-    return table
+    def up_to(self, max_count: int) -> np.ndarray:
+        if len(self.table) <= max_count:
+            self.table = self.tabulate(self.weight, max(2 * max_count, 64))
+        return self.table
 
 
 # ---------------------------------------------------------------------------------------------- archive
@@ -499,31 +311,54 @@ class GridArchive:
 
     def __init__(self, capacity: int, n_grid: int, alpha: float, gamma: float):
         self.capacity = capacity
-        self.n_edges = n_grid - 1
-        self.alpha = alpha
-        self.delete_weight = power_weight(gamma)
+        self.steps = grid_steps(n_grid - 1)
+        self.alpha = float(alpha)
+        self.deletion_times = Tables(log_time_per_unit, power_weight(gamma))
+        self.kernels = kernels()
 
     def _set(self, data: np.ndarray, cells: np.ndarray) -> None:
-        d, m, _ = self._sizes
         self._data = data
-        self.X, self.Fc = data[:, :d], data[:, d : d + m]
-        self.F, self.G = data[:, d + m : d + 2 * m], data[:, d + 2 * m :]
+        self.X = data[:, : self._sizes[0]]
         self.cells = cells
 
-    def start(self, X: np.ndarray, Fc: np.ndarray, F: np.ndarray, G: np.ndarray) -> None:
-        self._sizes = (X.shape[1], Fc.shape[1], G.shape[1])
+    @property
+    def Fc(self) -> np.ndarray:
         d, m, _ = self._sizes
-        data = np.concatenate((X, Fc, F, G), axis=1, dtype=float).compress(archive_mask(X, Fc), axis=0)
-        self.grid = HypercubeGrid.build(data[:, d : d + m], self.n_edges, self.alpha)
-        self._set(data, self.grid.cell(data[:, d : d + m]))
+        return self._data[:, d : d + m]
+
+    @property
+    def F(self) -> np.ndarray:
+        d, m, _ = self._sizes
+        return self._data[:, d + m : d + 2 * m]
+
+    @property
+    def G(self) -> np.ndarray:
+        d, m, _ = self._sizes
+        return self._data[:, d + 2 * m :]
+
+    def start(self, X: np.ndarray, Fc: np.ndarray, F: np.ndarray, G: np.ndarray) -> None:
+        X, Fc, F, G = _floats(X), _floats(Fc), _floats(F), _floats(G)
+        self._sizes = (X.shape[1], Fc.shape[1], G.shape[1])
+        data = np.concatenate((X, Fc, F, G), axis=1).compress(archive_mask(X, Fc), axis=0)
+        compared = self._compared(data)
+        self.edges = self.kernels.grid_edges(compared, self.steps, self.alpha)
+        self._set(data, self.kernels.cell_labels(compared, self.edges))
+
+    def _compared(self, data: np.ndarray) -> np.ndarray:
+        d, m, _ = self._sizes
+        return _floats(data[:, d : d + m])
 
     def update(self, X: np.ndarray, Fc: np.ndarray, F: np.ndarray, G: np.ndarray, rng: np.random.Generator) -> None:
-        d, m, _ = self._sizes
-        data = np.concatenate((self._data, np.concatenate((X, Fc, F, G), axis=1, dtype=float)))
-        data = data.compress(archive_mask(data[:, :d], data[:, d : d + m]), axis=0)
-        cells = self.grid.cell(data[:, d : d + m])
+        k = self.kernels
+        X, Fc, F, G = _floats(X), _floats(Fc), _floats(F), _floats(G)
+        data, cells, ok = k.grid_archive_merge(self._data, X, Fc, F, G, self.edges, NO_MASK)
+        if not ok:  # more than two objectives, or NaN: the filter of harness.dominance decides
+            mask = archive_mask(data[:, : self._sizes[0]], self._compared(data))
+            data, cells, _ = k.grid_archive_merge(self._data, X, Fc, F, G, self.edges, mask)
         if len(data) > self.capacity:
-            keep = deletion_mask(cells, len(data) - self.capacity, self.delete_weight, rng)
-            data, cells = data.compress(keep, axis=0), cells.compress(keep)
-            self.grid = HypercubeGrid.build(data[:, d : d + m], self.n_edges, self.alpha)
+            threshold = rng.standard_exponential(len(data))
+            times = self.deletion_times.up_to(len(data))
+            d, m, _ = self._sizes
+            data, cells, self.edges = k.trim(data, cells, len(data) - self.capacity, times, threshold,
+                                             self.steps, self.alpha, d, d + m)
         self._set(data, cells)

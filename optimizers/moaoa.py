@@ -43,7 +43,7 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.checks import require, require_probability
-from optimizers.archive import GridArchive, inverse_power_weight, penalized, select_leaders
+from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights, penalized
 
 _EPS = np.finfo(float).eps  # MATLAB's eps, keeps the division operator finite when MOP = 0
 
@@ -111,21 +111,21 @@ class MOAOA:
         n, d, T = self.pop_size, problem.n_var, self.n_iter
         xl, xu = problem.xl, problem.xu
         span = self.mu * (xu - xl) + xl  # AOA's ((UB - LB) * Mu + LB), per dimension
-        leader_weight = inverse_power_weight(self.beta)
+        leader_weights = Tables(log_weights, inverse_power_weight(self.beta))
 
         X = xl + rng.random((n, d)) * (xu - xl)
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.grid_alpha, self.gamma)
         archive.start(X, penalized(F, G, self.penalty), F, G)
+        move = archive.kernels.aoa_positions
 
         for t in range(1, T + 1):
             mop = 1.0 - t ** (1.0 / self.alpha) / T ** (1.0 / self.alpha)
             moa = self.moa_min + t * (self.moa_max - self.moa_min) / T
-            L = archive.X[select_leaders(archive.cells, n, 1, leader_weight, rng)[:, 0]]  # (n, d)
-            r1, r2, r3 = rng.random((3, n, d))
-            scaled = np.where(r2 > 0.5, L / (mop + _EPS) * span, L * mop * span)
-            shifted = np.where(r3 > 0.5, L - mop * span, L + mop * span)
-            X = np.clip(np.where(r1 < moa, scaled, shifted), xl, xu)
+            log_w = leader_weights.up_to(len(archive.cells))
+            # the leaders' uniforms (1, 2, n), then r1, r2, r3 (3, n, d), as the per-solution loop draws them
+            r = rng.random(2 * n + 3 * n * d)
+            X = move(archive.X, archive.cells, log_w, n, r, mop, moa, span, _EPS, xl, xu)
             F, G = problem.evaluate(X)
             archive.update(X, penalized(F, G, self.penalty), F, G, rng)
 

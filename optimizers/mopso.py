@@ -44,12 +44,14 @@ import numpy as np
 from harness.api import Front, MOProblem, violation
 from harness.checks import require, require_probability
 from optimizers.archive import (
-    HypercubeGrid,
+    NO_MASK,
+    Tables,
     constrained_archive_mask,
-    constrained_dominates,
-    deletion_mask,
     exp_weight,
-    select_leaders,
+    grid_steps,
+    kernels,
+    log_time_per_unit,
+    log_weights,
 )
 
 
@@ -118,63 +120,69 @@ class MOPSO:
         return (1.0 - (t - 1) / (self.n_iter - 1)) ** (1.0 / self.mu)
 
     def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+        k = kernels()
         n, d, T = self.pop_size, problem.n_var, self.n_iter
         xl, xu = problem.xl, problem.xu
         width = xu - xl
-        leader_weight, delete_weight = exp_weight(-self.beta), exp_weight(self.gamma)
-        rows = np.arange(n)
+        leader_weights = Tables(log_weights, exp_weight(-self.beta))
+        deletion_times = Tables(log_time_per_unit, exp_weight(self.gamma))
+        steps = grid_steps(self.n_grid + 1)
 
         X = xl + rng.random((n, d)) * width
         V = np.zeros((n, d))
-        F, G = problem.evaluate(X)
+        F, G = _evaluated(problem, X)
         v = violation(G)
         best_X, best_F, best_v = X.copy(), F.copy(), v.copy()
-
-        keep = constrained_archive_mask(X, F, v)
-        rep_X, rep_F, rep_G, rep_v = X[keep], F[keep], G[keep], v[keep]
-        cells = HypercubeGrid.build(rep_F, self.n_grid + 1, self.alpha).cell(rep_F)
+        # the repository's records [X | F | G | v] and their cells on the grid rebuilt on them
+        m, q = F.shape[1], G.shape[1]
+        rep, cells = self._repository(np.empty((0, d + m + q + 1)), X, F, G, v, steps)
 
         w = self.w
         for t in range(1, T + 1):
-            leader = rep_X[select_leaders(cells, n, 1, leader_weight, rng)[:, 0]]
-            r1, r2 = rng.random((2, n, d))
-            V = w * V + self.c1 * r1 * (best_X - X) + self.c2 * r2 * (leader - X)
-            X = np.clip(X + V, xl, xu)
-            F, G = problem.evaluate(X)
+            # the leaders' uniforms (1, 2, n), r1 and r2 (2, n, d), the mutation draws (n), in the loop's order
+            r = rng.random(3 * n + 2 * n * d)
+            X, V = k.pso_move(rep[:, :d], cells, leader_weights.up_to(len(cells)), r, X, V, best_X, w, self.c1, self.c2, xl, xu)
+            F, G = _evaluated(problem, X)
             v = violation(G)
 
             pm = self._mutation_probability(t)
-            mutated = np.flatnonzero(rng.random(n) < pm)
+            mutated = np.flatnonzero(r[2 * n + 2 * n * d :] < pm)
+            coordinate = rng.integers(d, size=mutated.size) if mutated.size else mutated
+            # the mutants' new coordinates, their coin flips, then the personal bests' coin flips
+            coin = rng.random(2 * mutated.size + n)
+            mutant = k.pso_mutants(X, mutated, coordinate, coin, pm, width, xl, xu)
             if mutated.size:
-                j = rng.integers(d, size=mutated.size)
-                centre = X[mutated, j]
-                low = np.maximum(centre - pm * width[j], xl[j])
-                high = np.minimum(centre + pm * width[j], xu[j])
-                mutant = X[mutated].copy()
-                mutant[np.arange(mutated.size), j] = low + rng.random(mutated.size) * (high - low)
-                mutant_F, mutant_G = problem.evaluate(mutant)
-                mutant_v = violation(mutant_G)
-                better = constrained_dominates(mutant_F, mutant_v, F[mutated], v[mutated])
-                worse = constrained_dominates(F[mutated], v[mutated], mutant_F, mutant_v)
-                coin = rng.random(mutated.size) < 0.5
-                take = better | (~better & ~worse & coin)
-                taken = mutated[take]
-                X[taken], F[taken], G[taken], v[taken] = mutant[take], mutant_F[take], mutant_G[take], mutant_v[take]
+                mutant_F, mutant_G = _evaluated(problem, mutant)
+            else:
+                mutant_F, mutant_G = np.empty((0, m)), np.empty((0, q))
+            k.pso_select(X, F, G, v, mutated, mutant, mutant_F, mutant_G, violation(mutant_G),
+                         coin[mutated.size :], best_X, best_F, best_v)
 
-            better = constrained_dominates(F, v, best_F, best_v)
-            worse = constrained_dominates(best_F, best_v, F, v)
-            coin = rng.random(n) < 0.5
-            take = rows[better | (~better & ~worse & coin)]
-            best_X[take], best_F[take], best_v[take] = X[take], F[take], v[take]
-
-            cand_X, cand_F = np.concatenate((rep_X, X)), np.concatenate((rep_F, F))
-            cand_G, cand_v = np.concatenate((rep_G, G)), np.concatenate((rep_v, v))
-            keep = constrained_archive_mask(cand_X, cand_F, cand_v)
-            rep_X, rep_F, rep_G, rep_v = cand_X[keep], cand_F[keep], cand_G[keep], cand_v[keep]
-            cells = HypercubeGrid.build(rep_F, self.n_grid + 1, self.alpha).cell(rep_F)
-            if len(rep_X) > self.archive_size:
-                keep = deletion_mask(cells, len(rep_X) - self.archive_size, delete_weight, rng)
-                rep_X, rep_F, rep_G, rep_v, cells = rep_X[keep], rep_F[keep], rep_G[keep], rep_v[keep], cells[keep]
+            rep, cells = self._repository(rep, X, F, G, v, steps)
+            if len(rep) > self.archive_size:
+                threshold = rng.standard_exponential(len(rep))
+                times = deletion_times.up_to(len(rep))
+                rep, cells, _ = k.trim(rep, cells, len(rep) - self.archive_size, times, threshold, NO_GRID, 0.0, 0, 0)
             w *= self.w_damp
 
-        return Front(rep_X, rep_F, rep_G)
+        return Front(rep[:, :d].copy(), rep[:, d : d + m].copy(), rep[:, d + m : d + m + q].copy())
+
+    def _repository(self, rep, X, F, G, v, steps):
+        """Repository + swarm filtered by the feasibility rule, and the cells on a grid rebuilt on them."""
+        k = kernels()
+        rep, cells, ok = k.repository_merge(rep, X, F, G, v, steps, self.alpha, NO_MASK)
+        if not ok:  # more than two objectives, or NaN: the filter of harness.dominance decides
+            d, m = X.shape[1], F.shape[1]
+            mask = constrained_archive_mask(rep[:, :d], rep[:, d : d + m], rep[:, -1])
+            rep, cells, _ = k.repository_merge(rep[:0], rep[:, :d], rep[:, d : d + m], rep[:, d + m : -1], rep[:, -1], steps, self.alpha, mask)
+        return rep, cells
+
+
+#: no grid to rebuild after a deletion (the repository's grid is rebuilt at every update)
+NO_GRID = np.zeros(0)
+
+
+def _evaluated(problem: MOProblem, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``F, G`` as float arrays of their own (the swarm's rows are replaced in place)."""
+    F, G = problem.evaluate(X)
+    return np.array(F, dtype=float), np.array(G, dtype=float)

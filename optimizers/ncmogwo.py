@@ -44,7 +44,7 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.checks import require
-from optimizers.archive import GridArchive, inverse_power_weight, penalized, select_leaders
+from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights, penalized
 
 
 class NCMOGWO:
@@ -93,21 +93,21 @@ class NCMOGWO:
     def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
         n, d, T = self.pop_size, problem.n_var, self.n_iter
         xl, xu = problem.xl, problem.xu
-        leader_weight = inverse_power_weight(self.beta)
+        leader_weights = Tables(log_weights, inverse_power_weight(self.beta))
 
         X = xl + rng.random((n, d)) * (xu - xl)
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.alpha, self.gamma)
         archive.start(X, penalized(F, G, self.penalty), F, G)
+        move = archive.kernels.gwo_positions
+        # per iteration, drawn at once in the order of the per-wolf loop: the leaders' uniforms (3, 2, n),
+        # C / 2 (n, 3, d), the first leader's A (n, d) and the other two leaders' A (n, 2)
+        n_random = 6 * n + 3 * n * d + n * d + 2 * n
 
         for t in range(1, T + 1):
             a = 2.0 - 2.0 * t / T
-            L = archive.X[select_leaders(archive.cells, n, 3, leader_weight, rng)]  # (n, 3, d)
-            C = 2.0 * rng.random((n, 3, d))
-            A = np.empty((n, 3, d))
-            A[:, 0, :] = 2.0 * a * rng.random((n, d)) - a
-            A[:, 1:, :] = 2.0 * a * rng.random((n, 2, 1)) - a
-            X = np.clip((L - A * np.abs(C * L - X[:, None, :])).mean(axis=1), xl, xu)
+            log_w = leader_weights.up_to(len(archive.cells))
+            X = move(archive.X, archive.cells, log_w, X, rng.random(n_random), a, xl, xu)
             F, G = problem.evaluate(X)
             archive.update(X, penalized(F, G, self.penalty), F, G, rng)
 

@@ -17,7 +17,6 @@ from optimizers.archive import (
     inverse_power_weight,
     penalty,
     power_weight,
-    roulette,
     select_leaders,
     unique_rows_mask,
 )
@@ -85,21 +84,7 @@ def test_many_objectives_still_give_one_label_per_cell():
     np.testing.assert_array_equal(cells[:, None] == cells[None, :], same_cell)
 
 
-# ---------------------------------------------------------------------------------------------- roulette
-def test_roulette_frequencies_are_proportional_to_weights():
-    weights = np.array([0.5, 0.0, 2.0, 1.5])
-    picks = roulette(weights, np.random.default_rng(1).random(N_DRAWS))
-    assert_frequencies(picks, {0: 0.125, 2: 0.5, 3: 0.375}, N_DRAWS)
-
-
-def test_roulette_never_picks_zero_weight_even_at_the_wheel_edges():
-    weights = np.array([0.0, 1.0, 0.0, 1.0, 0.0])
-    picks = roulette(weights, np.array([0.0, 0.5 - 1e-17, 0.5, np.nextafter(1.0, 0.0)]))
-    assert set(picks.tolist()) <= {1, 3}
-    rows = roulette(np.tile(weights, (4, 1)), np.array([0.0, 0.5, 0.75, np.nextafter(1.0, 0.0)]))
-    assert set(rows.tolist()) <= {1, 3}
-
-
+# ---------------------------------------------------------------------------------------------- leaders
 @pytest.mark.parametrize("beta", [1.0, 2.0, 4.0])
 def test_leader_cell_frequencies_follow_n_to_the_minus_beta(beta):
     # cells of 1, 2 and 4 members; MOGWO's SelectLeader: P(cell) ~ n^-beta, then a uniform member

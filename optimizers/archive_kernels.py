@@ -1,0 +1,618 @@
+"""Compiled (numba) kernels of the archive machinery and of the archive optimizers' moves.
+
+:mod:`optimizers.archive` and the optimizers import this module on first use (it imports numba, about half a
+second), so importing an optimizer stays cheap. Every kernel is compiled once and cached on disk
+(``cache=True``: ``__pycache__`` beside this file, or numba's user cache directory when that is not
+writable); later processes, joblib workers included, load the machine code. Numba keys a kernel's cache by
+its own file only: after editing :mod:`harness.dominance_kernels`, touch this file (or clear
+``optimizers/__pycache__``) so that the kernels calling it recompile.
+
+The algorithms and their readings are documented in :mod:`optimizers.archive`; the numpy form each kernel
+must agree with is ``tests/archive_reference.py``. The arithmetic follows the numpy form operation by
+operation (same order, same rounding), and every random number is drawn by the caller from its
+``numpy.random.Generator`` and passed in, so a kernel gives the numpy form's result bit for bit.
+
+Layouts: a *record* is one row of ``[X | Fc | F | G]`` (decision vector, the objectives the archive compares,
+the problem's objectives and constraints), or ``[X | F | G | v]`` for MOPSO's repository (``v`` the total
+violation); the kernels take the column counts. ``given`` is an archive mask the caller computed (for more
+than two objectives, or NaN objectives, where :func:`harness.dominance.nondominated_mask` goes to moocore),
+or an empty array: the kernel then filters itself and returns ``ok = False`` if it cannot.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from harness.dominance_kernels import has_nan, lexicographic_order, stable_order, two_objective_mask
+
+
+# ---------------------------------------------------------------------------------------------- filters
+@njit(cache=True)
+def unique_rows_mask(X):
+    """First occurrence of each distinct row of ``X`` (``==`` on every column: ``-0.0`` equals ``0.0``, a row
+    with NaN is never a repeat), by open addressing on the rows' bits: no sort."""
+    n, d = X.shape
+    keep = np.ones(n, dtype=np.bool_)
+    if n < 2:
+        return keep
+    values = np.empty(n * d)
+    for i in range(n):
+        for c in range(d):
+            values[i * d + c] = X[i, c] + 0.0  # -0.0 + 0.0 is 0.0: equal values, equal bits
+    bits = values.view(np.uint64)
+    size = 1
+    while size < 2 * n:
+        size *= 2
+    slots = np.full(size, -1, dtype=np.int64)
+    for i in range(n):
+        h = np.uint64(14695981039346656037)
+        for c in range(d):
+            h = (h ^ bits[i * d + c]) * np.uint64(1099511628211)
+        slot = np.int64((h ^ (h >> np.uint64(29))) & np.uint64(size - 1))
+        while slots[slot] >= 0:
+            j = slots[slot]
+            same = True
+            for c in range(d):
+                if X[i, c] != X[j, c]:
+                    same = False
+                    break
+            if same:
+                keep[i] = False
+                break
+            slot = (slot + 1) & (size - 1)
+        if keep[i]:
+            slots[slot] = i
+    return keep
+
+
+@njit(cache=True)
+def distinct_among(X, nondominated):
+    """``nondominated`` without the repeats of an earlier kept row of ``X``."""
+    idx = np.flatnonzero(nondominated)
+    keep = unique_rows_mask(X[idx])
+    mask = nondominated.copy()
+    for p in range(idx.size):
+        if not keep[p]:
+            mask[idx[p]] = False
+    return mask
+
+
+@njit(cache=True)
+def archive_mask(X, F):
+    """Weakly non-dominated rows of ``F (n, 2)`` (ties kept), distinct in ``X``; ``ok`` False on NaN."""
+    if F.shape[1] != 2 or has_nan(F):
+        return np.zeros(F.shape[0], dtype=np.bool_), False
+    return distinct_among(X, two_objective_mask(F, True)), True
+
+
+@njit(cache=True)
+def feasibility_candidates(v):
+    """Rows an archive under the feasibility rule is chosen from: the feasible ones if any, else the
+    least-violating ones."""
+    best = 0.0
+    any_feasible = False
+    for i in range(v.size):
+        if v[i] <= 0:
+            any_feasible = True
+            break
+    if not any_feasible:
+        best = v.min()
+    return np.flatnonzero(v <= best)
+
+
+@njit(cache=True)
+def constrained_archive_mask(X, F, v):
+    """:func:`archive_mask` among :func:`feasibility_candidates`; ``ok`` False on NaN or not two objectives."""
+    n = v.size
+    candidates = feasibility_candidates(v)
+    if candidates.size == n:
+        return archive_mask(X, F)
+    mask = np.zeros(n, dtype=np.bool_)
+    sub, ok = archive_mask(X[candidates], F[candidates])
+    for p in range(candidates.size):
+        if sub[p]:
+            mask[candidates[p]] = True
+    return mask, ok
+
+
+# ---------------------------------------------------------------------------------------------- dominance
+@njit(cache=True, inline="always")
+def _dominates_row(A, i, B, j) -> bool:
+    weakly, strictly = True, False
+    for c in range(A.shape[1]):
+        if A[i, c] > B[j, c]:
+            weakly = False
+            break
+        if A[i, c] < B[j, c]:
+            strictly = True
+    return weakly and strictly
+
+
+@njit(cache=True, inline="always")
+def _constrained_dominates_row(Fa, va, i, Fb, vb, j) -> bool:
+    feasible_a, feasible_b = va[i] <= 0, vb[j] <= 0
+    if feasible_a and feasible_b:
+        return _dominates_row(Fa, i, Fb, j)
+    if feasible_a != feasible_b:
+        return feasible_a
+    return va[i] < vb[j]
+
+
+@njit(cache=True)
+def dominates(Fa, Fb):
+    out = np.empty(Fa.shape[0], dtype=np.bool_)
+    for i in range(Fa.shape[0]):
+        out[i] = _dominates_row(Fa, i, Fb, i)
+    return out
+
+
+@njit(cache=True)
+def constrained_dominates(Fa, va, Fb, vb):
+    out = np.empty(Fa.shape[0], dtype=np.bool_)
+    for i in range(Fa.shape[0]):
+        out[i] = _constrained_dominates_row(Fa, va, i, Fb, vb, i)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------- grid
+@njit(cache=True)
+def grid_edges(F, steps, alpha):
+    """Per objective, ``len(steps)`` edges from ``min - alpha w`` to ``max + alpha w`` (``w`` the range)."""
+    n, m = F.shape
+    edges = np.empty((m, steps.size))
+    for j in range(m):
+        low, high = F[0, j], F[0, j]
+        for i in range(1, n):
+            low = min(low, F[i, j])
+            high = max(high, F[i, j])
+        inflation = alpha * (high - low)
+        origin, span = low - inflation, (high - low) + 2 * inflation
+        for e in range(steps.size):
+            edges[j, e] = origin + span * steps[e]
+    return edges
+
+
+@njit(cache=True, inline="always")
+def _edges_at_or_below(edges, j, value) -> int:
+    """``searchsorted(edges[j], value, side="right")``."""
+    lo, hi = 0, edges.shape[1]
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if edges[j, mid] <= value:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def subindex(F, edges):
+    """Per-objective cell index ``(n, n_obj)``: the number of edges at or below the value."""
+    out = np.empty(F.shape, dtype=np.int64)
+    for i in range(F.shape[0]):
+        for j in range(F.shape[1]):
+            out[i, j] = _edges_at_or_below(edges, j, F[i, j])
+    return out
+
+
+@njit(cache=True)
+def cell_labels(F, edges):
+    """One label per point for its hypercube: mixed-radix (objective 0 the lowest digit) while that fits in
+    int64, else the rank of its sub-index row among the distinct rows (as ``numpy.unique(axis=0)``)."""
+    n, m = F.shape
+    n_cells = edges.shape[1] + 1
+    labels = np.empty(n, dtype=np.int64)
+    if m * np.log2(n_cells) < 62:
+        for i in range(n):
+            label, place = 0, 1
+            for j in range(m):
+                label += place * _edges_at_or_below(edges, j, F[i, j])
+                place *= n_cells
+            labels[i] = label
+        return labels
+    sub = subindex(F, edges)
+    order = lexicographic_order(sub)
+    rank = 0
+    for p in range(n):
+        i = order[p]
+        if p > 0:
+            j = order[p - 1]
+            for c in range(m):
+                if sub[i, c] != sub[j, c]:
+                    rank += 1
+                    break
+        labels[i] = rank
+    return labels
+
+
+# ---------------------------------------------------------------------------------------------- cells
+@njit(cache=True)
+def _grouped(cells):
+    """Members grouped by cell (cells in label order, members in archive order): ``(order, start, counts)``
+    with ``counts`` one longer (0, for "past the last cell")."""
+    n = cells.size
+    order = stable_order(cells.reshape((1, n)))
+    start = np.empty(n, dtype=np.int64)
+    n_cells = 0
+    for p in range(n):
+        if p == 0 or cells[order[p]] != cells[order[p - 1]]:
+            start[n_cells] = p
+            n_cells += 1
+    counts = np.zeros(n_cells + 1, dtype=np.int64)
+    for c in range(n_cells - 1):
+        counts[c] = start[c + 1] - start[c]
+    counts[n_cells - 1] = n - start[n_cells - 1]
+    return order, start[:n_cells], counts
+
+
+@njit(cache=True)
+def _relative_weights(log_weight, counts, n_cells):
+    """``f(n) / max f`` for ``n = 0 .. max count`` (the largest over the occupied cells is 1), from the
+    weights' logarithms: no count or pressure can overflow it, and some cell always has weight 1."""
+    top = 0
+    reference = -np.inf
+    for c in range(n_cells):
+        top = max(top, counts[c])
+        reference = max(reference, log_weight[counts[c]])
+    table = np.empty(top + 1)
+    for k in range(top + 1):
+        table[k] = np.exp(log_weight[k] - reference)
+    return table
+
+
+@njit(cache=True, inline="always")
+def _first_above(cumulative, value) -> int:
+    """``searchsorted(cumulative, value, side="right")``."""
+    lo, hi = 0, cumulative.size
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if cumulative[mid] <= value:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def select_leaders(cells, n_draws, n_leaders, log_weight, u):
+    """Leaders ``(n_draws, n_leaders)`` (archive indices) by roulette over cells with the uniforms
+    ``u (n_leaders, 2, n_draws)``; see :func:`optimizers.archive.select_leaders`."""
+    n_members = cells.size
+    order, start, counts = _grouped(cells)
+    n_cells = start.size
+    table = _relative_weights(log_weight, counts, n_cells)
+    cumulative = np.empty(n_cells)
+    running = 0.0
+    last = 0
+    for c in range(n_cells):
+        w = table[counts[c]]
+        running += w
+        cumulative[c] = running
+        if w > 0:
+            last = c
+    total = cumulative[n_cells - 1]
+    leaders = np.empty((n_draws, n_leaders), dtype=np.int64)
+    positions = np.empty(n_leaders, dtype=np.int64)  # this searcher's earlier leaders, grouped positions
+    leader_cells = np.empty(n_leaders, dtype=np.int64)
+    excluded = np.empty(n_leaders, dtype=np.int64)  # ... in ascending order, and their cells
+    excluded_cells = np.empty(n_leaders, dtype=np.int64)
+    lost = np.empty(n_leaders)
+    own = np.empty(n_cells, dtype=np.int64)
+    for s in range(n_draws):
+        for k in range(n_leaders):
+            u_cell, u_member = u[k, 0, s], u[k, 1, s]
+            if k == 0 or n_members <= k:
+                cell = min(_first_above(cumulative, u_cell * total), last)
+                chosen = start[cell] + np.int64(u_member * counts[cell])
+            else:
+                # the earlier leaders in ascending grouped order (so their cells ascend too)
+                for i in range(k):
+                    excluded[i], excluded_cells[i] = positions[i], leader_cells[i]
+                for i in range(1, k):
+                    p, c = excluded[i], excluded_cells[i]
+                    j = i - 1
+                    while j >= 0 and excluded[j] > p:
+                        excluded[j + 1], excluded_cells[j + 1] = excluded[j], excluded_cells[j]
+                        j -= 1
+                    excluded[j + 1], excluded_cells[j + 1] = p, c
+                # the weight each excluded member takes off its cell, one member at a time in that order
+                lost_sum = 0.0
+                for i in range(k):
+                    left = counts[excluded_cells[i]]
+                    for j in range(i):
+                        if excluded_cells[j] == excluded_cells[i]:
+                            left -= 1
+                    lost[i] = table[left] - table[left - 1]
+                    lost_sum += lost[i]
+                target = u_cell * (total - lost_sum)
+                cell = _first_above(cumulative, target)
+                for i in range(k):
+                    if cell >= excluded_cells[i]:
+                        target += lost[i]
+                        cell = max(_first_above(cumulative, target), excluded_cells[i])
+                available = counts[cell]
+                for i in range(k):
+                    if cell == excluded_cells[i]:
+                        available -= 1
+                if available <= 0:
+                    # rounding landed on an emptied cell or past the end: this searcher's own wheel
+                    for c in range(n_cells):
+                        own[c] = counts[c]
+                    for i in range(k):
+                        own[excluded_cells[i]] -= 1
+                    running, own_last = 0.0, 0
+                    for c in range(n_cells):
+                        running += table[own[c]]
+                        if table[own[c]] > 0:
+                            own_last = c
+                    own_target = u_cell * running
+                    cell, running = 0, 0.0
+                    for c in range(n_cells):
+                        running += table[own[c]]
+                        if running <= own_target:
+                            cell = c + 1
+                    if cell >= n_cells:
+                        cell = own_last
+                    available = own[cell]
+                chosen = start[cell] + np.int64(u_member * available)
+                # skip over the excluded members of the chosen cell, in ascending grouped order
+                for i in range(k):
+                    if cell == excluded_cells[i] and chosen >= excluded[i]:
+                        chosen += 1
+            positions[k], leader_cells[k] = chosen, cell
+            leaders[s, k] = order[chosen]
+    return leaders
+
+
+@njit(cache=True)
+def deletion_mask(cells, n_delete, log_time_per_unit, threshold):
+    """Members kept after deleting ``n_delete`` by the competing cell clocks, with one ``Exp(1)``
+    ``threshold`` per member; see :func:`optimizers.archive.deletion_mask`.
+
+    ``log_time_per_unit[m] = log(m / f(m))``: a member's clock needs ``m / f(m)`` per unit of its threshold
+    while ``m`` members are left in its cell, and its firing time is the running sum of
+    ``spacing * m / f(m)`` over the members of its cell up to it. The sums are taken in floats relative to
+    the largest rate present when the rates present span less than ``e^600``; otherwise (exponential
+    weights at large populations: clocks ``e^800`` apart at population 400) as logarithms, so that no time
+    overflows or ties at infinity.
+    """
+    n = cells.size
+    keep = np.ones(n, dtype=np.bool_)
+    if n_delete <= 0:
+        return keep
+    if n_delete >= n:
+        keep[:] = False
+        return keep
+    order = np.argsort(cells, kind="mergesort")
+    top = 1
+    p = 0
+    while p < n:  # cell by cell: the members in the order they leave (few per cell: insertion sort)
+        q = p + 1
+        while q < n and cells[order[q]] == cells[order[p]]:
+            item = order[q]
+            b = q - 1
+            while b >= p and threshold[order[b]] > threshold[item]:
+                order[b + 1] = order[b]
+                b -= 1
+            order[b + 1] = item
+            q += 1
+        top = max(top, q - p)
+        p = q
+    low, high = np.inf, -np.inf
+    for m in range(1, top + 1):
+        low = min(low, log_time_per_unit[m])
+        high = max(high, log_time_per_unit[m])
+    linear = high - low < 600.0
+    if linear:
+        time_per_unit = np.empty(top + 1)
+        for m in range(1, top + 1):
+            time_per_unit[m] = np.exp(log_time_per_unit[m] - high)
+    times = np.empty(n)
+    p = 0
+    while p < n:
+        q = p + 1
+        while q < n and cells[order[q]] == cells[order[p]]:
+            q += 1
+        count = q - p
+        previous, running = 0.0, 0.0 if linear else -np.inf
+        for depth in range(count):
+            i = order[p + depth]
+            spacing = threshold[i] - previous
+            previous = threshold[i]
+            if linear:
+                running += spacing * time_per_unit[count - depth]
+            else:  # running = log(exp(running) + spacing * exp(log time per unit))
+                term = np.log(spacing) + log_time_per_unit[count - depth]
+                if running == -np.inf:
+                    running = term
+                elif term > running:
+                    running = term + np.log1p(np.exp(running - term))
+                else:
+                    running = running + np.log1p(np.exp(term - running))
+            times[i] = running
+        p = q
+    last = np.partition(times, n_delete - 1)[n_delete - 1]  # the n_delete-th firing
+    gone = 0
+    for i in range(n):
+        if times[i] < last:
+            keep[i] = False
+            gone += 1
+    for i in range(n):  # the n_delete-th firing itself (ties, of probability 0, in index order)
+        if gone < n_delete and times[i] == last:
+            keep[i] = False
+            gone += 1
+    return keep
+
+
+# ---------------------------------------------------------------------------------------------- archives
+@njit(cache=True)
+def grid_archive_merge(data, X, Fc, F, G, edges, given):
+    """MOGWO's update before trimming: the archive mask of archive + newcomers (``given``, or computed),
+    the kept records and their cells on the current grid; ``ok`` False if the mask could not be computed."""
+    d, m, q = X.shape[1], Fc.shape[1], G.shape[1]
+    n_old, n_new = data.shape[0], X.shape[0]
+    records = np.empty((n_old + n_new, d + 2 * m + q))
+    records[:n_old] = data
+    records[n_old:, :d] = X
+    records[n_old:, d : d + m] = Fc
+    records[n_old:, d + m : d + 2 * m] = F
+    records[n_old:, d + 2 * m :] = G
+    if given.size == records.shape[0]:
+        mask, ok = given, True
+    else:
+        mask, ok = archive_mask(records[:, :d], np.ascontiguousarray(records[:, d : d + m]))
+        if not ok:
+            return records, np.zeros(0, dtype=np.int64), False
+    kept = records[mask]
+    return kept, cell_labels(kept[:, d : d + m], edges), True
+
+
+@njit(cache=True)
+def trim(records, cells, n_delete, log_time_per_unit, threshold, steps, alpha, first, stop):
+    """The records (and their cells) left after :func:`deletion_mask`, and a grid rebuilt on their columns
+    ``first:stop`` (``len(steps)`` edges per objective; none if ``steps`` is empty)."""
+    keep = deletion_mask(cells, n_delete, log_time_per_unit, threshold)
+    kept = records[keep]
+    if steps.size:
+        edges = grid_edges(np.ascontiguousarray(kept[:, first:stop]), steps, alpha)
+    else:
+        edges = np.empty((0, 0))
+    return kept, cells[keep], edges
+
+
+# ---------------------------------------------------------------------------------------------- moves
+@njit(cache=True, inline="always")
+def _clip(value, low, high):
+    """``numpy.clip`` of one value (NaN stays NaN)."""
+    if value != value:
+        return value
+    value = value if value > low else low
+    return value if value < high else high
+
+
+@njit(cache=True)
+def gwo_positions(leader_X, cells, log_weight, X, r, a, xl, xu):
+    """NCMOGWOA's move: three leaders per wolf and the mean of ``L_k - A_k |C_k L_k - X|``, clipped.
+
+    ``r`` holds, in the order NCMOGWOA draws them: the leader uniforms ``(3, 2, n)``, ``C / 2`` as
+    ``(n, 3, d)``, the first leader's ``A`` uniforms ``(n, d)`` and the other two leaders' ``(n, 2)``.
+    """
+    n, d = X.shape
+    u = r[: 6 * n].reshape((3, 2, n))
+    leaders = select_leaders(cells, n, 3, log_weight, u)
+    offset = 6 * n
+    rc = r[offset : offset + 3 * n * d].reshape((n, 3, d))
+    offset += 3 * n * d
+    ra1 = r[offset : offset + n * d].reshape((n, d))
+    offset += n * d
+    ra2 = r[offset : offset + 2 * n].reshape((n, 2))
+    out = np.empty((n, d))
+    two_a = 2.0 * a
+    for i in range(n):
+        for j in range(d):
+            total = 0.0
+            for k in range(3):
+                leader = leader_X[leaders[i, k], j]
+                A = two_a * (ra1[i, j] if k == 0 else ra2[i, k - 1]) - a
+                term = leader - A * np.abs(2.0 * rc[i, k, j] * leader - X[i, j])
+                total = term if k == 0 else total + term
+            out[i, j] = _clip(total / 3, xl[j], xu[j])
+    return out
+
+
+@njit(cache=True)
+def aoa_positions(leader_X, cells, log_weight, n, r, mop, moa, span, eps, xl, xu):
+    """MOAOA's move of ``n`` solutions, each around one leader; ``r`` holds the leader uniforms ``(1, 2, n)``
+    and then ``r1, r2, r3`` as ``(3, n, d)``."""
+    d = leader_X.shape[1]
+    leaders = select_leaders(cells, n, 1, log_weight, r[: 2 * n].reshape((1, 2, n)))
+    rs = r[2 * n :].reshape((3, n, d))
+    out = np.empty((n, d))
+    for i in range(n):
+        for j in range(d):
+            L = leader_X[leaders[i, 0], j]
+            if rs[0, i, j] < moa:
+                value = L / (mop + eps) * span[j] if rs[1, i, j] > 0.5 else L * mop * span[j]
+            else:
+                value = L - mop * span[j] if rs[2, i, j] > 0.5 else L + mop * span[j]
+            out[i, j] = _clip(value, xl[j], xu[j])
+    return out
+
+
+@njit(cache=True)
+def pso_move(rep_X, cells, log_weight, r, X, V, best_X, w, c1, c2, xl, xu):
+    """MOPSO's new velocities and positions ``(X, V)``, one leader per particle; ``r`` holds the leader
+    uniforms ``(1, 2, n)`` and then ``r1, r2`` as ``(2, n, d)``."""
+    n, d = X.shape
+    leaders = select_leaders(cells, n, 1, log_weight, r[: 2 * n].reshape((1, 2, n)))
+    rs = r[2 * n : 2 * n + 2 * n * d].reshape((2, n, d))
+    X_new, V_new = np.empty((n, d)), np.empty((n, d))
+    for i in range(n):
+        for j in range(d):
+            L = rep_X[leaders[i, 0], j]
+            V_new[i, j] = w * V[i, j] + c1 * rs[0, i, j] * (best_X[i, j] - X[i, j]) + c2 * rs[1, i, j] * (L - X[i, j])
+            X_new[i, j] = _clip(X[i, j] + V_new[i, j], xl[j], xu[j])
+    return X_new, V_new
+
+
+@njit(cache=True)
+def pso_mutants(X, mutated, coordinate, r, pm, width, xl, xu):
+    """The mutants: one coordinate of each mutated particle redrawn within ``pm`` of its range."""
+    mutant = X[mutated].copy()
+    for k in range(mutated.size):
+        j = coordinate[k]
+        centre = X[mutated[k], j]
+        low = max(centre - pm * width[j], xl[j])
+        high = min(centre + pm * width[j], xu[j])
+        mutant[k, j] = low + r[k] * (high - low)
+    return mutant
+
+
+@njit(cache=True)
+def pso_select(X, F, G, v, mutated, mutant, mutant_F, mutant_G, mutant_v, coin, best_X, best_F, best_v):
+    """In place: the mutants that replace their particles (dominating, or neither dominating nor dominated
+    and ``coin < 0.5``), then the personal bests by the same rule; ``coin`` holds the mutants' then the
+    particles' uniforms."""
+    m = mutated.size
+    for k in range(m):
+        i = mutated[k]
+        better = _constrained_dominates_row(mutant_F, mutant_v, k, F, v, i)
+        worse = _constrained_dominates_row(F, v, i, mutant_F, mutant_v, k)
+        if better or (not worse and coin[k] < 0.5):
+            X[i] = mutant[k]
+            F[i] = mutant_F[k]
+            G[i] = mutant_G[k]
+            v[i] = mutant_v[k]
+    for i in range(X.shape[0]):
+        better = _constrained_dominates_row(F, v, i, best_F, best_v, i)
+        worse = _constrained_dominates_row(best_F, best_v, i, F, v, i)
+        if better or (not worse and coin[m + i] < 0.5):
+            best_X[i] = X[i]
+            best_F[i] = F[i]
+            best_v[i] = v[i]
+
+
+@njit(cache=True)
+def repository_merge(rep, X, F, G, v, steps, alpha, given):
+    """MOPSO's repository before trimming: the feasibility-rule archive mask of repository + swarm
+    (``given``, or computed), the kept records ``[X | F | G | v]`` and their cells on a grid rebuilt on them."""
+    d, m, q = X.shape[1], F.shape[1], G.shape[1]
+    n_old, n_new = rep.shape[0], X.shape[0]
+    records = np.empty((n_old + n_new, d + m + q + 1))
+    records[:n_old] = rep
+    records[n_old:, :d] = X
+    records[n_old:, d : d + m] = F
+    records[n_old:, d + m : d + m + q] = G
+    records[n_old:, d + m + q] = v
+    if given.size == records.shape[0]:
+        mask, ok = given, True
+    else:
+        mask, ok = constrained_archive_mask(
+            records[:, :d], np.ascontiguousarray(records[:, d : d + m]), np.ascontiguousarray(records[:, -1])
+        )
+        if not ok:
+            return records, np.zeros(0, dtype=np.int64), False
+    kept = records[mask]
+    Fk = np.ascontiguousarray(kept[:, d : d + m])
+    return kept, cell_labels(Fk, grid_edges(Fk, steps, alpha)), True
