@@ -8,11 +8,68 @@ the same schema (registered when :mod:`harness.schema` is imported, which ``impo
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+import os
 from pathlib import Path
 
+from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig
 
 import harness.schema  # noqa: F401 - registers the top-level schema the config's defaults list names
+
+
+def _share_the_config_store() -> None:
+    """Let copies of Hydra's config repository share the one :class:`ConfigStore` instead of copying it.
+
+    Hydra deep-copies its config repository for every composition and for every config group it lists
+    (``--help`` lists 64), and the repository's structured-config source holds the process-wide
+    ``ConfigStore`` singleton, every stored schema with it: about 4 ms a copy, a third of ``--help``'s CPU
+    and a part of every job's. The store is never changed through a copy (its ``load`` returns copies of its
+    nodes), so sharing it changes nothing but the time.
+    """
+    ConfigStore.__deepcopy__ = lambda self, memo: self
+
+
+def _reuse_parsed_configs() -> None:
+    """Parse each YAML config file once per process, not once per composition.
+
+    Hydra reads and parses every file of the defaults tree at each composition (a sequential sweep composes
+    every job twice: the sweeper checks it, the launcher builds it), and parsing is most of a composition's
+    time. The file sources keep what they parsed, keyed by file and (for files on disk) modification time and
+    size, and hand out deep copies, so an edited file is read again and nobody shares a node.
+    """
+    from hydra._internal.core_plugins.file_config_source import FileConfigSource
+    from hydra._internal.core_plugins.importlib_resources_config_source import ImportlibResourcesConfigSource
+
+    def cached(load, stamp):
+        parsed: dict = {}
+
+        def load_config(self, config_path: str):
+            key = (self.path, config_path, stamp(self, config_path))
+            if key not in parsed:
+                parsed[key] = load(self, config_path)
+            result = parsed[key]
+            return dataclasses.replace(result, config=copy.deepcopy(result.config), header=dict(result.header))
+
+        load_config.__wrapped__ = load
+        return load_config
+
+    def file_stamp(source, config_path):
+        full = os.path.join(source.path, source._normalize_file_name(config_path))
+        try:
+            info = os.stat(full)
+        except OSError:
+            return None
+        return info.st_mtime_ns, info.st_size
+
+    for source, stamp in ((FileConfigSource, file_stamp), (ImportlibResourcesConfigSource, lambda *_: None)):
+        if not hasattr(source.load_config, "__wrapped__"):
+            source.load_config = cached(source.load_config, stamp)
+
+
+_share_the_config_store()
+_reuse_parsed_configs()
 
 #: ``conf/`` beside the packages: the repo root in an editable install, site-packages in a wheel install
 CONFIG_DIR = str(Path(__file__).resolve().parent.parent / "conf")

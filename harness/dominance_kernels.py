@@ -5,8 +5,8 @@ This module imports numba, which costs about half a second: :mod:`harness.domina
 filter call, never at import. Compiled code is cached on disk (``cache=True``, in ``__pycache__`` beside this
 file, or numba's user cache directory when that is not writable), so the compile cost is paid once per
 install; every later process, joblib workers included, loads the cached machine code. Numba's cache of a
-kernel is keyed by its own file only: after editing this module, also touch the modules whose kernels call
-these (:mod:`optimizers.archive_kernels`), or clear their ``__pycache__``, so they recompile.
+kernel is keyed by its own file only: after editing this module, also touch the modules whose compiled code
+calls these (the optimizers' archive kernels), or clear their ``__pycache__``, so that they recompile.
 
 The kernels are also called from other compiled code (the optimizers' archive kernels), which is why they
 take and return plain arrays and flags, not Python objects.

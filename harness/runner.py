@@ -82,7 +82,8 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None) -> dict:
 
     The record's ``metrics`` are the problem's results and the optimizer's evaluation counts (identical for
     identical seeds and configs); ``timings`` are seconds: the optimizer's (measured here, at the
-    boundary), the problem's own phases (``RunResult.timings``), the rest of the run, and the whole job.
+    boundary), the problem's own phases (``RunResult.timings``), the rest of the run, and the whole job (wall
+    and CPU seconds: ``wall_s``, ``cpu_s``; the run's CPU seconds: ``run_cpu_s``).
     """
     config = job_config(cfg)
     record = {
@@ -99,22 +100,22 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None) -> dict:
         "overrides": list(spec.overrides),
         "versions": versions(),
     }
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     try:
         problem = build(cfg.problem, "problem")
         record["declarations"] = declarations(problem)
         optimizer = build(cfg.optimizer, "optimizer")
         problem_rng, optimizer_rng = streams(int(cfg.seed))
         measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name)
-        run_start = time.perf_counter()
+        run_start, run_start_cpu = time.perf_counter(), time.process_time()
         result = problem.run(measured, problem_rng, progress or NullProgress())
-        run_seconds = time.perf_counter() - run_start
+        run_seconds, run_cpu = time.perf_counter() - run_start, time.process_time() - run_start_cpu
         if result.trace is not None:
             atomic_write_csv(spec.output_dir / "trace.csv", result.trace)
         for name, table in result.tables.items():
             atomic_write_csv(spec.output_dir / f"{name}.csv", table)
         record["metrics"] = {**measured.metrics(), **result.metrics}
-        record["timings"] = _timings(measured, result.timings, run_seconds)
+        record["timings"] = {**_timings(measured, result.timings, run_seconds), "run_cpu_s": run_cpu}
         record["status"] = "ok"
     except (ConfigError, PluginError) as err:
         record["error"] = str(err)
@@ -122,6 +123,7 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None) -> dict:
         record["error"] = _one_line(err)
         record["traceback"] = traceback.format_exc()
     record["timings"]["wall_s"] = time.perf_counter() - start
+    record["timings"]["cpu_s"] = time.process_time() - start_cpu  # this process's CPU seconds for the job
     record["finished"] = time.time()
     write_record(spec.output_dir, record)
     return record

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import inspect
+import json
 import types
 import typing
 from dataclasses import dataclass, field
@@ -127,25 +128,38 @@ def validate_node(node: DictConfig, group: str) -> DictConfig:
     """Check a ``_target_`` node against its generated schema; raise :class:`ConfigError` naming the key."""
     if node is None or "_target_" not in node:
         raise ConfigError(group, "has no _target_ (which class to build?)")
-    target = node._target_
+    body = OmegaConf.to_container(node, resolve=True)
+    target = body.pop("_target_")
+    try:
+        _check(group, target, json.dumps(body, sort_keys=True, default=repr))
+    except _Invalid as err:
+        raise ConfigError(*err.args) from None
+    return node
+
+
+class _Invalid(Exception):
+    """A cached verdict: ``(key, message)`` of the :class:`ConfigError` to raise."""
+
+
+@functools.lru_cache(maxsize=256)
+def _check(group: str, target: str, body_json: str) -> None:
+    """Validate a node's body (as JSON) against ``target``'s schema, once per distinct body and process: the
+    jobs of a sweep over seeds share their optimizer and problem nodes."""
     try:
         schema = schema_for(target)
     except Exception as err:
-        raise ConfigError(f"{group}._target_", f"cannot import {target!r}: {err}") from None
+        raise _Invalid(f"{group}._target_", f"cannot import {target!r}: {err}") from None
     if schema is None:
-        return node
-    body = OmegaConf.to_container(node, resolve=True)
-    body.pop("_target_")
+        return
     try:
-        OmegaConf.merge(OmegaConf.structured(schema), body)
+        OmegaConf.merge(OmegaConf.structured(schema), json.loads(body_json))
     except OmegaConfBaseException as err:
         key = getattr(err, "full_key", None) or getattr(err, "key", None) or "?"
         message = str(getattr(err, "msg", err)).splitlines()[0]
         if "not in" in message:
             allowed = ", ".join(f.name for f in dataclasses.fields(schema))
             message = f"unknown key for {target} (valid keys: {allowed})"
-        raise ConfigError(f"{group}.{key}", message) from None
-    return node
+        raise _Invalid(f"{group}.{key}", message) from None
 
 
 register()
