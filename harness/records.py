@@ -73,22 +73,19 @@ def config_hash(config: dict) -> str:
 
 @functools.lru_cache(maxsize=1)
 def versions() -> dict[str, str]:
-    """Versions of Python, the numerical stack, Hydra, this package, and the git commit when available."""
-    import hydra
-    import numpy
-    import pymoo
-    import scipy
+    """Versions of Python, the numerical stack, Hydra, this package, and the git commit when available (read
+    from the installed distributions, so that no package is imported for its version)."""
+    from importlib.metadata import PackageNotFoundError, version
 
     import harness
 
-    found = {
-        "python": platform.python_version(),
-        "numpy": numpy.__version__,
-        "scipy": scipy.__version__,
-        "pymoo": pymoo.__version__,
-        "hydra": hydra.__version__,
-        "harness": harness.__version__,
-    }
+    found = {"python": platform.python_version()}
+    for name, dist in (("numpy", "numpy"), ("scipy", "scipy"), ("pymoo", "pymoo"), ("hydra", "hydra-core")):
+        try:
+            found[name] = version(dist)
+        except PackageNotFoundError:
+            found[name] = "unknown"
+    found["harness"] = harness.__version__
     commit = _git_commit(Path(harness.__file__).resolve().parent.parent)
     if commit:
         found["git_commit"] = commit

@@ -6,27 +6,34 @@ seeds pymoo's own ``numpy.random.Generator`` (pymoo >= 0.6.2 keeps no global ran
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
-from pymoo.algorithms.moo.nsga2 import NSGA2 as _PymooNSGA2
-from pymoo.core.problem import Problem
-from pymoo.optimize import minimize as pymoo_minimize
 
 from harness.api import Front, MOProblem
 from harness.checks import require
 
 
-class _AsPymoo(Problem):
-    """A harness ``MOProblem`` seen through pymoo's vectorized ``Problem`` interface."""
+@functools.cache
+def _as_pymoo():
+    """The adapter class, made on first use: pymoo takes 0.3 s to import, which a config error naming this
+    optimizer would otherwise pay (its schema is read from this module)."""
+    from pymoo.core.problem import Problem
 
-    def __init__(self, problem: MOProblem):
-        super().__init__(n_var=problem.n_var, n_obj=problem.n_obj, n_ieq_constr=problem.n_ieq, xl=problem.xl, xu=problem.xu)
-        self.problem = problem
+    class _AsPymoo(Problem):
+        """A harness ``MOProblem`` seen through pymoo's vectorized ``Problem`` interface."""
 
-    def _evaluate(self, X, out, *args, **kwargs):
-        F, G = self.problem.evaluate(X)
-        out["F"] = F
-        if self.problem.n_ieq:
-            out["G"] = G
+        def __init__(self, problem: MOProblem):
+            super().__init__(n_var=problem.n_var, n_obj=problem.n_obj, n_ieq_constr=problem.n_ieq, xl=problem.xl, xu=problem.xu)
+            self.problem = problem
+
+        def _evaluate(self, X, out, *args, **kwargs):
+            F, G = self.problem.evaluate(X)
+            out["F"] = F
+            if self.problem.n_ieq:
+                out["G"] = G
+
+    return _AsPymoo
 
 
 class NSGA2:
@@ -39,9 +46,12 @@ class NSGA2:
         self.n_iter = int(n_iter)
 
     def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+        from pymoo.algorithms.moo.nsga2 import NSGA2 as _PymooNSGA2
+        from pymoo.optimize import minimize as pymoo_minimize
+
         algorithm = _PymooNSGA2(pop_size=self.pop_size)
         seed = int(rng.integers(2**31 - 1))
-        result = pymoo_minimize(_AsPymoo(problem), algorithm, ("n_gen", self.n_iter), seed=seed, verbose=False)
+        result = pymoo_minimize(_as_pymoo()(problem), algorithm, ("n_gen", self.n_iter), seed=seed, verbose=False)
         opt = result.opt
         X, F = opt.get("X"), opt.get("F")
         G = opt.get("G") if problem.n_ieq else np.zeros((len(X), 0))

@@ -40,10 +40,10 @@ Readings:
 
 from __future__ import annotations
 
+import sys
 import warnings
 
 import numpy as np
-from scipy.optimize import minimize as scipy_minimize
 
 from harness.api import Front, MOProblem, violation
 from harness.checks import require
@@ -167,7 +167,7 @@ class SQP:
                     "jac": lambda u: -ev.jacobians(u)[0][bound] / scale[bound, None],
                 }
             )
-        result = scipy_minimize(
+        result = sys.modules[__name__].scipy_minimize(
             lambda u: float(ev.at(u)[1] @ w),
             u0,
             jac=lambda u: ev.jacobians(u)[0].T @ w,
@@ -226,3 +226,14 @@ class SQP:
         G = np.array([g for _, _, g in finals]).reshape(len(finals), problem.n_ieq)
         keep = constrained_archive_mask(X, F, violation(G))
         return Front(X[keep], F[keep], G[keep])
+
+
+def __getattr__(name: str):
+    """``scipy_minimize`` (``scipy.optimize.minimize``) is imported on first use: scipy takes 0.3 s to import,
+    which a config error naming this optimizer would otherwise pay (its schema is read from this module)."""
+    if name != "scipy_minimize":
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from scipy.optimize import minimize
+
+    globals()["scipy_minimize"] = minimize
+    return minimize
