@@ -10,9 +10,10 @@ rad/s, recorded in the run's metrics as ``front_grid_dv`` and ``front_grid_domeg
 
 Cost (about 5 ms per front for 401 x 401 on one core): the grid is an outer product, so the step problem's
 :meth:`~.step_problem.StepProblem.objectives` is called on broadcast axes and the trigonometry of the turn
-runs on 401 values, not 160 801. Before the exact non-dominance filter (moocore), feasible points strictly
-dominated by the front of the every-4th-point subgrid are dropped; those points are grid points too, so
-the result is the same set, only cheaper to find.
+runs on 401 values, not 160 801. The points are then picked in one compiled pass
+(:mod:`.reference_front_kernels`): before the exact non-dominance filter (:mod:`harness.dominance`'s),
+feasible points strictly dominated by the front of the every-4th-point subgrid are dropped; those points are
+grid points too, so the result is the same set, only cheaper to find.
 """
 
 from __future__ import annotations
@@ -20,24 +21,10 @@ from __future__ import annotations
 import numpy as np
 
 from harness.api import Front
-from harness.dominance import nondominated_mask
-
 from .step_problem import StepProblem, StepSettings
 
 #: subgrid stride of the pre-filter
 _COARSE_STRIDE = 4
-
-
-def _dominated_by_staircase(F: np.ndarray, stairs: np.ndarray) -> np.ndarray:
-    """Rows of ``F`` strictly dominated (no worse in f1, strictly worse in f2) by a point of a 2-D front.
-
-    ``stairs`` is a non-dominated set sorted by f1, so its f2 decreases; the member with the largest
-    ``f1 <= F[i, 0]`` has the smallest f2 among all members no worse in f1.
-    """
-    position = np.searchsorted(stairs[:, 0], F[:, 0], side="right") - 1
-    has_step = position >= 0
-    best_f2 = np.where(has_step, stairs[np.maximum(position, 0), 1], np.inf)
-    return F[:, 1] > best_f2
 
 
 class ReferenceFrontGrid:
@@ -50,9 +37,6 @@ class ReferenceFrontGrid:
         self.turn_rates = np.linspace(settings.omega_min, settings.omega_max, self.n_grid)
         self.speed_step = float(self.speeds[1] - self.speeds[0])
         self.turn_rate_step = float(self.turn_rates[1] - self.turn_rates[0])
-        coarse = np.zeros((self.n_grid, self.n_grid), dtype=bool)
-        coarse[::_COARSE_STRIDE, ::_COARSE_STRIDE] = True
-        self._coarse = coarse.ravel()
 
     @property
     def X(self) -> np.ndarray:
@@ -68,18 +52,13 @@ class ReferenceFrontGrid:
 
     def front(self, problem: StepProblem) -> Front:
         """Non-dominated feasible grid points of ``problem`` (possibly empty)."""
+        from . import reference_front_kernels
+
         f1, f2, g1, g2 = problem.objectives(self.speeds[:, None], self.turn_rates[None, :], self.settings.front_delta)
-        feasible = (g2 <= 0.0) & (g1 <= 0.0)  # g1 depends on the turn rate only: (1, n) against (n, n)
-        index = np.flatnonzero(feasible)
+        g1 = np.ascontiguousarray(np.broadcast_to(g1, (1, self.n_grid))[0], dtype=float)  # by turn rate only
+        index, ok = reference_front_kernels.front_indices(f1, f2, g1, g2, _COARSE_STRIDE)
+        if not ok:
+            raise ValueError("the reference front's objectives are NaN: the step's state is not finite")
         F = np.column_stack([f1.ravel()[index], f2.ravel()[index]])
-        coarse = self._coarse[index]
-        if coarse.any():
-            stairs = F[coarse][nondominated_mask(F[coarse])]
-            stairs = stairs[np.argsort(stairs[:, 0], kind="stable")]
-            kept = ~_dominated_by_staircase(F, stairs)
-            index, F = index[kept], F[kept]
-        keep = nondominated_mask(F)
-        index, F = index[keep], F[keep]
-        g1_all = np.broadcast_to(g1, f1.shape).ravel()
-        G = np.column_stack([g1_all[index], g2.ravel()[index]])
+        G = np.column_stack([g1[index % self.n_grid], g2.ravel()[index]])
         return Front(self.decision_vectors(index), F, G)
