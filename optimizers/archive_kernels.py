@@ -228,11 +228,32 @@ def cell_labels(F, edges):
 
 # ---------------------------------------------------------------------------------------------- cells
 @njit(cache=True)
+def _by_cell(cells):
+    """A stable order of the members by cell label: a counting sort when the labels span a small range (the
+    usual grid: at most a few thousand cells), else a merge sort."""
+    n = cells.size
+    low, high = cells.min(), cells.max()
+    if high - low > 4 * n + 4096:
+        return stable_order(cells.reshape((1, n)))
+    first = np.zeros(high - low + 2, dtype=np.int64)
+    for i in range(n):
+        first[cells[i] - low + 1] += 1
+    for c in range(1, first.size):
+        first[c] += first[c - 1]
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        slot = cells[i] - low
+        order[first[slot]] = i
+        first[slot] += 1
+    return order
+
+
+@njit(cache=True)
 def _grouped(cells):
     """Members grouped by cell (cells in label order, members in archive order): ``(order, start, counts)``
     with ``counts`` one longer (0, for "past the last cell")."""
     n = cells.size
-    order = stable_order(cells.reshape((1, n)))
+    order = _by_cell(cells)
     start = np.empty(n, dtype=np.int64)
     n_cells = 0
     for p in range(n):
@@ -326,11 +347,17 @@ def select_leaders(cells, n_draws, n_leaders, log_weight, u):
                     lost[i] = table[left] - table[left - 1]
                     lost_sum += lost[i]
                 target = u_cell * (total - lost_sum)
-                cell = _first_above(cumulative, target)
+                # the search of the numpy form, "first cell above the target; past an excluded cell, raise the
+                # target by its loss and search again from that cell on", decided without searching: the first
+                # cell above a target is at or past cell c exactly when the cumulative weight before c is at
+                # most the target; then one search for the final target
+                bound = 0
                 for i in range(k):
-                    if cell >= excluded_cells[i]:
+                    c = excluded_cells[i]
+                    if bound >= c or c == 0 or cumulative[c - 1] <= target:
                         target += lost[i]
-                        cell = max(_first_above(cumulative, target), excluded_cells[i])
+                        bound = c
+                cell = max(_first_above(cumulative, target), bound)
                 available = counts[cell]
                 for i in range(k):
                     if cell == excluded_cells[i]:
@@ -384,7 +411,7 @@ def deletion_mask(cells, n_delete, log_time_per_unit, threshold):
     if n_delete >= n:
         keep[:] = False
         return keep
-    order = np.argsort(cells, kind="mergesort")
+    order = _by_cell(cells)
     top = 1
     p = 0
     while p < n:  # cell by cell: the members in the order they leave (few per cell: insertion sort)
