@@ -386,7 +386,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--states", type=int, default=20, help="benchmark steps (states along a run)")
     parser.add_argument("--repeats", type=int, default=7, help="interleaved rounds of the per-step and start-up figures")
     parser.add_argument("--episodes", type=int, default=3, help="interleaved rounds of the episode jobs and single runs")
-    parser.add_argument("--sweep-jobs", type=int, default=10, help="jobs of the larger sweeps (at least 2)")
+    parser.add_argument("--sweep-jobs", type=int, default=20, help="jobs of the larger sweeps (at least 2)")
     parser.add_argument("--optimizers", nargs="+", help="optimizer configs to time (default: every one)")
     parser.add_argument("--episode-optimizers", nargs="+", help="optimizers whose episode jobs to time (default: --optimizers)")
     parser.add_argument("--skip", nargs="+", default=[], choices=PARTS, help="parts to leave out")
