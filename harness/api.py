@@ -223,6 +223,10 @@ class BenchmarkProblem(Protocol):
     - ``error_curves: dict[str, ErrorCurve]``: trace columns that are errors over time (Monte Carlo statistics);
     - ``study: str``: ``"module:function"`` of a study's command line, ``main(argv) -> int``
       (``python -m harness.reproduce`` runs it);
+    - ``claims: str``: ``"module:function"`` of ``claims(records: list[dict], results_dir: Path) -> list[dict]``,
+      the study's claims judged on a results folder, one dict per claim with ``claim``, ``verdict``
+      (``holds``, ``does not hold``, ``not judged``) and ``evidence`` (and any further columns); an empty list
+      where the folder holds none of the study's experiments (``python -m harness.report --html`` shows them);
     - ``benchmark_steps(optimizer, n_states) -> list[MOProblem]``: representative per-call problems for
       ``python -m harness.bench`` (a closed loop's step problems at states along an episode).
     """
@@ -257,7 +261,7 @@ def declarations(problem) -> dict[str, Any]:
     """The problem's declarations as a JSON-ready dict (written into every ``record.json``).
 
     Keys: ``metrics`` (name -> :class:`MetricInfo` fields, the framework's own included), ``figures``,
-    ``references``, ``error_curves``, ``study``; absent declarations are empty.
+    ``references``, ``error_curves``, ``study``, ``claims``; absent declarations are empty.
     """
     metrics = {**FRAMEWORK_METRICS, **(getattr(problem, "metric_info", None) or {})}
     figures = getattr(problem, "figures", None) or Figures()
@@ -269,4 +273,5 @@ def declarations(problem) -> dict[str, Any]:
         "references": {name: asdict(ref) for name, ref in references.items()},
         "error_curves": {name: asdict(curve) for name, curve in curves.items()},
         "study": getattr(problem, "study", None),
+        "claims": getattr(problem, "claims", None),
     }

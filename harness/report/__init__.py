@@ -12,7 +12,12 @@ command line (``python -m harness.report``). This module puts them together:
 - ``summary.tex``: the same as a booktabs table (:func:`.latex.to_latex`);
 - ``montecarlo.csv``: where the problem declares error curves, their Monte Carlo statistics per arm
   (:mod:`harness.montecarlo`); the summary's rows of the curves' metrics carry ``mc_time``, ``mc_time_std``
-  and ``mc_mean``, which ``--stat mc_time`` or ``--stat mc_mean`` shows in the cells.
+  and ``mc_mean``, which ``--stat mc_time`` or ``--stat mc_mean`` shows in the cells;
+- on the terminal, a compact table of the same cells (:func:`.text.to_text`);
+- with ``--html``, one self-contained page of the tables, figures and claims (:mod:`.html`).
+
+Records of different configs never pool into one arm: the keys they differ in are added to the grouping
+(:func:`split_by_config`), and ``attrs["notes"]`` says so in one line.
 """
 
 from __future__ import annotations
@@ -21,14 +26,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from harness.arms import group_records
+from harness.arms import clashing_keys, config_row, group_records, value_text
 from harness.montecarlo import summaries
 from harness.records import atomic_write_csv, atomic_write_text, records_table
 from harness.report.cells import CELL_STATISTICS
 from harness.report.compare import COMPARISONS, compare_family, compare_with_control
 from harness.report.latex import to_latex
 from harness.report.reference import REFERENCE_COLUMNS, load_reference, reference_columns
-from harness.report.summary import STATISTICS, ReportError, choose_metrics, describe, directions
+from harness.report.summary import STATISTICS, ReportError, choose_metrics, describe, directions, units
+from harness.report.text import to_text
 from harness.stats import NEGLIGIBLE_A12
 
 DEFAULT_BY = ("problem", "optimizer")
@@ -38,7 +44,8 @@ DEFAULT_ALPHA = 0.05
 
 __all__ = [
     "COMPARISONS", "DEFAULT_ALPHA", "DEFAULT_BY", "REFERENCE_COLUMNS", "STATISTICS", "ReportError",
-    "build_summary", "compare_family", "summarize", "to_latex", "write_summary",
+    "build_summary", "compare_family", "split_by_config", "summarize", "to_latex", "to_text", "write_summary",
+    "write_tables",
 ]
 
 
@@ -47,6 +54,22 @@ def _grouped(records: list[dict], by: list[str]):
         return group_records(records, by)
     except KeyError as err:
         raise ReportError(f"--by {err.args[0]}") from None
+
+
+def split_by_config(records: list[dict], by: list[str]) -> tuple[list[str], list[str]]:
+    """``by`` with the keys added that records of one arm differ in, and the note that says so (empty when
+    nothing was added). They go before the last key, so that the arms are still told apart by it, unless that
+    key has one value only: then they tell the arms apart."""
+    extra = clashing_keys(records, by)
+    if not extra:
+        return by, []
+    last = {value_text(config_row(r).get(by[-1])) for r in records if r.get("status") == "ok"}
+    split = [*by, *extra] if len(last) == 1 else [*by[:-1], *extra, by[-1]]
+    note = (
+        f"records of different configs share an arm (they differ in {', '.join(extra)}): "
+        f"split by it, as --by {' '.join(split)}"
+    )
+    return split, [note]
 
 
 def summarize(records: list[dict], by: list[str] | None = None, metrics: list[str] | None = None) -> pd.DataFrame:
@@ -72,18 +95,18 @@ def build_summary(
     ``metrics`` default to the headline metrics the problems declare (every metric with ``everything``).
     A mark needs the Holm-corrected test at ``alpha`` and, with ``negligible > 0``, an unpaired A12 outside
     ``0.5 +- negligible`` (0 turns the practical rule off). ``attrs`` says how the summary was made, for every
-    writer: ``by``, ``directions`` (of its metrics), ``source`` (of the reference), ``alpha``, ``negligible``
-    and ``montecarlo`` (the Monte Carlo statistics of the declared error curves).
+    writer: ``by`` (with any keys added to split configs), ``directions`` and ``units`` (of its metrics),
+    ``source`` (of the reference), ``alpha``, ``negligible``, ``montecarlo`` (the Monte Carlo statistics of the
+    declared error curves) and ``notes`` (one line each: what the reader should know, such as a split).
     """
-    by = list(by or DEFAULT_BY)
+    by, notes = split_by_config(records, list(by or DEFAULT_BY))
     table = records_table(records)
     arms = _grouped(records, by)
     metrics = choose_metrics(records, metrics, everything)
     sense = directions(records, metrics)
-    summary = pd.concat(
-        [describe(table, arms, metrics), compare_with_control(table, arms, metrics, sense, control, alpha, negligible)],
-        axis=1,
-    )
+    compared = compare_with_control(table, arms, metrics, sense, control, alpha, negligible)
+    notes += compared.attrs.get("notes", [])
+    summary = pd.concat([describe(table, arms, metrics), compared], axis=1)
     mc = summaries(arms, records)
     if len(mc):
         keys = [*by, "metric"]
@@ -92,7 +115,10 @@ def build_summary(
     if reference:
         reported, source = load_reference(reference, records)
         summary = pd.concat([summary, reference_columns(summary, by[-1], reported)], axis=1)
-    summary.attrs.update(by=by, directions=sense, source=source, montecarlo=mc, alpha=alpha, negligible=negligible)
+    summary.attrs.update(
+        by=by, directions=sense, units=units(records, metrics), source=source, montecarlo=mc, alpha=alpha,
+        negligible=negligible, notes=notes,
+    )
     return summary
 
 
@@ -109,13 +135,20 @@ def write_summary(
     alpha: float = DEFAULT_ALPHA,
     negligible: float = NEGLIGIBLE_A12,
 ) -> list[Path]:
-    """Write ``summary.csv`` and ``summary.tex`` for ``records`` into ``out_dir``; return their paths."""
-    if stat not in CELL_STATISTICS:
-        raise ReportError(f"--stat {stat}: no such statistic (choose from {', '.join(CELL_STATISTICS)})")
+    """Write ``summary.csv`` and ``summary.tex`` (and ``montecarlo.csv``) for ``records`` into ``out_dir``;
+    return their paths."""
     summary = build_summary(
         records, by, metrics, everything=everything, control=control, reference=reference, alpha=alpha,
         negligible=negligible,
     )
+    return write_tables(summary, out_dir, stat=stat)
+
+
+def write_tables(summary: pd.DataFrame, out_dir: Path, *, stat: str = "mean") -> list[Path]:
+    """Write the files of a :func:`build_summary` into ``out_dir``: ``summary.csv``, ``summary.tex`` and, where
+    the problem declares error curves, ``montecarlo.csv``; return their paths."""
+    if stat not in CELL_STATISTICS:
+        raise ReportError(f"--stat {stat}: no such statistic (choose from {', '.join(CELL_STATISTICS)})")
     out_dir = Path(out_dir)
     csv_path, tex_path = out_dir / "summary.csv", out_dir / "summary.tex"
     atomic_write_csv(csv_path, summary)
