@@ -9,7 +9,6 @@ the same schema (registered when :mod:`harness.schema` is imported, which ``impo
 from __future__ import annotations
 
 import copy
-import dataclasses
 import os
 from pathlib import Path
 
@@ -35,41 +34,74 @@ def _reuse_parsed_configs() -> None:
     """Parse each YAML config file once per process, not once per composition.
 
     Hydra reads and parses every file of the defaults tree at each composition (a sequential sweep composes
-    every job twice: the sweeper checks it, the launcher builds it), and parsing is most of a composition's
-    time. The file sources keep what they parsed, keyed by file and (for files on disk) modification time and
-    size, and hand out deep copies, so an edited file is read again and nobody shares a node.
+    every job more than once: checking the command, the sweeper's check, the launcher's build), and parsing
+    is most of a composition's time. The repository keeps what it loaded, keyed by source, file and (for
+    files on disk) modification time and size, and hands out deep copies: an edited file is read again and
+    nobody shares a node. (Hydra re-imports its config-source plugins when it scans for plugins, so the
+    repository, which it does not re-import, is where this is done.)
     """
-    from hydra._internal.core_plugins.file_config_source import FileConfigSource
-    from hydra._internal.core_plugins.importlib_resources_config_source import ImportlibResourcesConfigSource
+    from hydra._internal.config_repository import ConfigRepository
+    from hydra.core.object_type import ObjectType
 
-    def cached(load, stamp):
-        parsed: dict = {}
+    load = ConfigRepository.load_config
+    if hasattr(load, "__wrapped__"):
+        return
+    loaded: dict = {}
 
-        def load_config(self, config_path: str):
-            key = (self.path, config_path, stamp(self, config_path))
-            if key not in parsed:
-                parsed[key] = load(self, config_path)
-            result = parsed[key]
-            return dataclasses.replace(result, config=copy.deepcopy(result.config), header=dict(result.header))
+    def load_config(self, config_path: str):
+        source = self._find_object_source(config_path=config_path, object_type=ObjectType.CONFIG)
+        if source is None:
+            return load(self, config_path)
+        stamp = None
+        if source.scheme() == "file":
+            try:
+                info = os.stat(os.path.join(source.path, source._normalize_file_name(config_path)))
+                stamp = (info.st_mtime_ns, info.st_size)
+            except OSError:
+                return load(self, config_path)
+        key = (source.scheme(), source.provider, source.path, config_path, stamp)
+        if key not in loaded:
+            loaded[key] = load(self, config_path)
+        return copy.deepcopy(loaded[key])
 
-        load_config.__wrapped__ = load
-        return load_config
+    load_config.__wrapped__ = load
+    ConfigRepository.load_config = load_config
 
-    def file_stamp(source, config_path):
-        full = os.path.join(source.path, source._normalize_file_name(config_path))
-        try:
-            info = os.stat(full)
-        except OSError:
-            return None
-        return info.st_mtime_ns, info.st_size
 
-    for source, stamp in ((FileConfigSource, file_stamp), (ImportlibResourcesConfigSource, lambda *_: None)):
-        if not hasattr(source.load_config, "__wrapped__"):
-            source.load_config = cached(source.load_config, stamp)
+#: the jobs :mod:`harness.preflight` composed and checked in this process, by :func:`job_key`: Hydra's sweeper
+#: need not compose them again
+CHECKED_JOBS: set[tuple[str, ...]] = set()
+
+
+def job_key(job) -> tuple[str, ...]:
+    """A job's overrides without its ``seed=`` (jobs that differ only in the seed compose alike) and without
+    ``hydra.`` ones (Hydra applies those to the sweep's config, not to each job's overrides)."""
+    keys = [o.split("=", 1)[0].lstrip("+~") for o in job]
+    return tuple(o for o, key in zip(job, keys) if key != "seed" and not key.startswith("hydra."))
+
+
+def _skip_checked_jobs() -> None:
+    """Hydra's sweeper composes every job of a batch once to check it before the launcher composes it again to
+    run it; a job the harness's own check (:mod:`harness.preflight`) composed already is not composed a third
+    time. Any other job (a sweeper's own, a Python caller's) is checked as Hydra checks it."""
+    from hydra.plugins.sweeper import Sweeper
+
+    check = Sweeper.validate_batch_is_legal
+    if hasattr(check, "__wrapped__"):
+        return
+
+    def validate_batch_is_legal(self, batch) -> None:
+        unchecked = [job for job in batch if job_key(job) not in CHECKED_JOBS]
+        if unchecked:
+            check(self, unchecked)
+
+    validate_batch_is_legal.__wrapped__ = check
+    Sweeper.validate_batch_is_legal = validate_batch_is_legal
 
 
 _share_the_config_store()
 _reuse_parsed_configs()
+_skip_checked_jobs()
 
 #: ``conf/`` beside the packages: the repo root in an editable install, site-packages in a wheel install
 CONFIG_DIR = str(Path(__file__).resolve().parent.parent / "conf")

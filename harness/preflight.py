@@ -12,7 +12,7 @@ import typing
 from dataclasses import dataclass, field
 
 from harness.checks import ConfigError
-from harness.config import compose, is_sweep, sweep_jobs
+from harness.config import CHECKED_JOBS, compose, is_sweep, job_key, sweep_jobs
 from harness.schema import HarnessConfig, unknown_key_message, validate_node
 
 #: config groups whose nodes are plugins validated against their constructor (``optimizer.pop_size``)
@@ -130,10 +130,6 @@ def check_config(cfg) -> None:
     check_job(cfg, choices.get("problem"), choices.get("optimizer"))
 
 
-def _without_seed(job: list[str]) -> tuple[str, ...]:
-    return tuple(o for o in job if o.split("=", 1)[0].lstrip("+") != "seed")
-
-
 def connect_ray(launcher) -> None:
     """Connect to the Ray cluster the launcher config names, as hydra-ray-launcher would (which then finds Ray
     running and uses it), or raise :class:`CommandError` saying in one line why not: nothing answers at the
@@ -192,8 +188,9 @@ def check_command(command: Command) -> int:
                 raise ConfigError("seed", f"must be a non-negative integer, got {seed}")
     checked: set[tuple[str, ...]] = set()
     for job in jobs:  # jobs that differ only in their seed have the same plugin values: check one of them
-        key = _without_seed(job)
+        key = job_key(job)
         if key not in checked:
             checked.add(key)
             check_config(compose_job(command, list(job)))
+    CHECKED_JOBS.update(checked)  # Hydra's sweeper need not compose these again
     return len(jobs)
