@@ -54,6 +54,9 @@ from optimizers.archive import (
     log_weights,
 )
 
+#: no grid to rebuild after a deletion (the repository's grid is rebuilt at every update)
+NO_GRID = np.zeros(0)
+
 
 class MOPSO:
     """Yarpiz-style MOPSO with the paper's parameters.
@@ -141,7 +144,8 @@ class MOPSO:
         for t in range(1, T + 1):
             # the leaders' uniforms (1, 2, n), r1 and r2 (2, n, d), the mutation draws (n), in the loop's order
             r = rng.random(3 * n + 2 * n * d)
-            X, V = k.pso_move(rep[:, :d], cells, leader_weights.up_to(len(cells)), r, X, V, best_X, w, self.c1, self.c2, xl, xu)
+            leader_table = leader_weights.up_to(len(cells))
+            X, V = k.pso_move(rep[:, :d], cells, leader_table, r, X, V, best_X, w, self.c1, self.c2, xl, xu)
             F, G = _evaluated(problem, X)
             v = violation(G)
 
@@ -174,12 +178,9 @@ class MOPSO:
         if not ok:  # more than two objectives, or NaN: the filter of harness.dominance decides
             d, m = X.shape[1], F.shape[1]
             mask = constrained_archive_mask(rep[:, :d], rep[:, d : d + m], rep[:, -1])
-            rep, cells, _ = k.repository_merge(rep[:0], rep[:, :d], rep[:, d : d + m], rep[:, d + m : -1], rep[:, -1], steps, self.alpha, mask)
+            X, F, G, v = rep[:, :d], rep[:, d : d + m], rep[:, d + m : -1], rep[:, -1]
+            rep, cells, _ = k.repository_merge(rep[:0], X, F, G, v, steps, self.alpha, mask)
         return rep, cells
-
-
-#: no grid to rebuild after a deletion (the repository's grid is rebuilt at every update)
-NO_GRID = np.zeros(0)
 
 
 def _evaluated(problem: MOProblem, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
