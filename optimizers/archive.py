@@ -293,9 +293,10 @@ class GridArchive:
     """A bounded archive kept the way MOGWO v1.0 keeps it (also used by MOAOA), as row-aligned arrays.
 
     ``X, F, G`` are the members' decision vectors, objectives and constraints as the problem gives them;
-    ``Fc`` are the objectives the archive compares (``F`` plus the optimizer's penalty, or ``F`` itself);
-    ``cells`` the members' grid cells used for leader selection. (They are column views of one array,
-    so that an update concatenates and filters once; treat them as read-only.)
+    ``Fc`` are the objectives the archive compares: :func:`penalized` ``F`` (eq. 43, ``penalty`` per unit of
+    total violation; ``F`` itself at 0 or without constraints); ``cells`` the members' grid cells used for
+    leader selection. (They are column views of one array, so that an update concatenates and filters once;
+    treat them as read-only.)
 
     The MOGWO order of operations, followed exactly (``MOGWO.m``):
 
@@ -309,8 +310,9 @@ class GridArchive:
        entered, as in the reference, and the rebuilt grid is used from the next update on.
     """
 
-    def __init__(self, capacity: int, n_grid: int, alpha: float, gamma: float):
+    def __init__(self, capacity: int, n_grid: int, alpha: float, gamma: float, penalty: float = 0.0):
         self.capacity = capacity
+        self.penalty = float(penalty)
         self.steps = grid_steps(n_grid - 1)
         self.alpha = float(alpha)
         self.deletion_times = Tables(log_time_per_unit, power_weight(gamma))
@@ -336,10 +338,10 @@ class GridArchive:
         d, m, _ = self._sizes
         return self._data[:, d + 2 * m :]
 
-    def start(self, X: np.ndarray, Fc: np.ndarray, F: np.ndarray, G: np.ndarray) -> None:
-        X, Fc, F, G = _floats(X), _floats(Fc), _floats(F), _floats(G)
-        self._sizes = (X.shape[1], Fc.shape[1], G.shape[1])
-        data = np.concatenate((X, Fc, F, G), axis=1).compress(archive_mask(X, Fc), axis=0)
+    def start(self, X: np.ndarray, F: np.ndarray, G: np.ndarray) -> None:
+        X, F, G = _floats(X), _floats(F), _floats(G)
+        self._sizes = (X.shape[1], F.shape[1], G.shape[1])
+        data, _, _ = self._merged(np.empty((0, X.shape[1] + 2 * F.shape[1] + G.shape[1])), X, F, G, np.zeros((0, 0)))
         compared = self._compared(data)
         self.edges = self.kernels.grid_edges(compared, self.steps, self.alpha)
         self._set(data, self.kernels.cell_labels(compared, self.edges))
@@ -348,13 +350,19 @@ class GridArchive:
         d, m, _ = self._sizes
         return _floats(data[:, d : d + m])
 
-    def update(self, X: np.ndarray, Fc: np.ndarray, F: np.ndarray, G: np.ndarray, rng: np.random.Generator) -> None:
-        k = self.kernels
-        X, Fc, F, G = _floats(X), _floats(Fc), _floats(F), _floats(G)
-        data, cells, ok = k.grid_archive_merge(self._data, X, Fc, F, G, self.edges, NO_MASK)
+    def _merged(self, data, X, F, G, edges):
+        """Archive + newcomers filtered, and their cells on ``edges`` (none if it is empty)."""
+        k, v = self.kernels, violation(G)
+        merged, cells, ok = k.grid_archive_merge(data, X, F, G, v, self.penalty, edges, NO_MASK)
         if not ok:  # more than two objectives, or NaN: the filter of harness.dominance decides
-            mask = archive_mask(data[:, : self._sizes[0]], self._compared(data))
-            data, cells, _ = k.grid_archive_merge(self._data, X, Fc, F, G, self.edges, mask)
+            mask = archive_mask(merged[:, : self._sizes[0]], self._compared(merged))
+            merged, cells, _ = k.grid_archive_merge(data, X, F, G, v, self.penalty, edges, mask)
+        return merged, cells, ok
+
+    def update(self, X: np.ndarray, F: np.ndarray, G: np.ndarray, rng: np.random.Generator) -> None:
+        k = self.kernels
+        X, F, G = _floats(X), _floats(F), _floats(G)
+        data, cells, _ = self._merged(self._data, X, F, G, self.edges)
         if len(data) > self.capacity:
             threshold = rng.standard_exponential(len(data))
             times = self.deletion_times.up_to(len(data))

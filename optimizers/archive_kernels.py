@@ -474,15 +474,20 @@ def deletion_mask(cells, n_delete, log_time_per_unit, threshold):
 
 # ---------------------------------------------------------------------------------------------- archives
 @njit(cache=True)
-def grid_archive_merge(data, X, Fc, F, G, edges, given):
-    """MOGWO's update before trimming: the archive mask of archive + newcomers (``given``, or computed),
-    the kept records and their cells on the current grid; ``ok`` False if the mask could not be computed."""
-    d, m, q = X.shape[1], Fc.shape[1], G.shape[1]
+def grid_archive_merge(data, X, F, G, v, penalty, edges, given):
+    """MOGWO's update before trimming: archive + newcomers (their compared objectives ``F + penalty * v``,
+    ``v`` the total violation, or ``F`` itself without constraints), the archive mask (``given``, or
+    computed), the kept records and their cells on the current grid; ``ok`` False if the mask could not be
+    computed."""
+    d, m, q = X.shape[1], F.shape[1], G.shape[1]
     n_old, n_new = data.shape[0], X.shape[0]
     records = np.empty((n_old + n_new, d + 2 * m + q))
     records[:n_old] = data
     records[n_old:, :d] = X
-    records[n_old:, d : d + m] = Fc
+    for i in range(n_new):
+        rho = penalty * v[i]
+        for j in range(m):
+            records[n_old + i, d + j] = F[i, j] + rho if q else F[i, j]
     records[n_old:, d + m : d + 2 * m] = F
     records[n_old:, d + 2 * m :] = G
     if given.size == records.shape[0]:
@@ -492,6 +497,8 @@ def grid_archive_merge(data, X, Fc, F, G, edges, given):
         if not ok:
             return records, np.zeros(0, dtype=np.int64), False
     kept = records[mask]
+    if edges.shape[0] == 0:  # no grid yet (the archive's start builds it on the kept members)
+        return kept, np.zeros(0, dtype=np.int64), True
     return kept, cell_labels(kept[:, d : d + m], edges), True
 
 

@@ -43,7 +43,7 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.checks import require, require_probability
-from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights, penalized
+from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights
 
 _EPS = np.finfo(float).eps  # MATLAB's eps, keeps the division operator finite when MOP = 0
 
@@ -115,8 +115,8 @@ class MOAOA:
 
         X = xl + rng.random((n, d)) * (xu - xl)
         F, G = problem.evaluate(X)
-        archive = GridArchive(self.archive_size, self.n_grid, self.grid_alpha, self.gamma)
-        archive.start(X, penalized(F, G, self.penalty), F, G)
+        archive = GridArchive(self.archive_size, self.n_grid, self.grid_alpha, self.gamma, self.penalty)
+        archive.start(X, F, G)
         move = archive.kernels.aoa_positions
 
         for t in range(1, T + 1):
@@ -127,6 +127,6 @@ class MOAOA:
             r = rng.random(2 * n + 3 * n * d)
             X = move(archive.X, archive.cells, log_w, n, r, mop, moa, span, _EPS, xl, xu)
             F, G = problem.evaluate(X)
-            archive.update(X, penalized(F, G, self.penalty), F, G, rng)
+            archive.update(X, F, G, rng)
 
         return Front(archive.X.copy(), archive.F.copy(), archive.G.copy())

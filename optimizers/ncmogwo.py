@@ -44,7 +44,7 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.checks import require
-from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights, penalized
+from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights
 
 
 class NCMOGWO:
@@ -97,8 +97,8 @@ class NCMOGWO:
 
         X = xl + rng.random((n, d)) * (xu - xl)
         F, G = problem.evaluate(X)
-        archive = GridArchive(self.archive_size, self.n_grid, self.alpha, self.gamma)
-        archive.start(X, penalized(F, G, self.penalty), F, G)
+        archive = GridArchive(self.archive_size, self.n_grid, self.alpha, self.gamma, self.penalty)
+        archive.start(X, F, G)
         move = archive.kernels.gwo_positions
         # per iteration, drawn at once in the order of the per-wolf loop: the leaders' uniforms (3, 2, n),
         # C / 2 (n, 3, d), the first leader's A (n, d) and the other two leaders' A (n, 2)
@@ -109,6 +109,6 @@ class NCMOGWO:
             log_w = leader_weights.up_to(len(archive.cells))
             X = move(archive.X, archive.cells, log_w, X, rng.random(n_random), a, xl, xu)
             F, G = problem.evaluate(X)
-            archive.update(X, penalized(F, G, self.penalty), F, G, rng)
+            archive.update(X, F, G, rng)
 
         return Front(archive.X.copy(), archive.F.copy(), archive.G.copy())

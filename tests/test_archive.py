@@ -228,11 +228,11 @@ def test_grid_archive_stays_non_dominated_and_within_capacity():
     archive = GridArchive(capacity=10, n_grid=30, alpha=0.1, gamma=2.0)
     X = rng.random((50, 2))
     F = np.column_stack([X[:, 0], 1 - X[:, 0] + 0.1 * X[:, 1]])
-    archive.start(X, F, F, np.zeros((50, 0)))
+    archive.start(X, F, np.zeros((50, 0)))
     for _ in range(5):
         X = rng.random((50, 2))
         F = np.column_stack([X[:, 0], 1 - X[:, 0] + 0.1 * X[:, 1]])
-        archive.update(X, F, F, np.zeros((50, 0)), rng)
+        archive.update(X, F, np.zeros((50, 0)), rng)
         assert len(archive.X) <= 10
         assert archive_mask(archive.X, archive.Fc).all()
         assert len(archive.cells) == len(archive.X)
