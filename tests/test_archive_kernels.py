@@ -11,6 +11,7 @@ import warnings
 import numpy as np
 import pytest
 
+from harness.api import MOProblem
 from harness.dominance import nondominated_mask
 from harness.standard_problems import standard_problem
 from optimizers import archive
@@ -146,11 +147,23 @@ def test_deletion_at_population_400_does_not_overflow_and_empties_the_crowded_ce
     assert keep.sum() == 50 and keep[396:].all(), "every deletion comes from the crowded cell"
 
 
+class CrowdedFront(MOProblem):
+    """A linear front whose points crowd at one end (``f1 = x^8``): most of MOPSO's repository in one cell."""
+
+    def __init__(self):
+        super().__init__(2, 2, 0, [0.0, 0.0], [1.0, 1.0])
+
+    def evaluate(self, X):
+        f1 = X[:, 0] ** 8
+        return np.column_stack([f1, 1.0 - f1]), np.zeros((len(X), 0))
+
+
 def test_mopso_at_population_400_raises_no_warning_and_returns_a_finite_front():
+    # the numpy form before the logarithmic clocks raised "RuntimeWarning: overflow encountered in divide" here
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        front = MOPSO(pop_size=400, archive_size=400, n_iter=5).minimize(Recording(), np.random.default_rng(9))
-    assert len(front) >= 2 and np.isfinite(front.F).all()
+        front = MOPSO(pop_size=400, n_iter=3).minimize(CrowdedFront(), np.random.default_rng(0))
+    assert len(front) == 50 and np.isfinite(front.F).all()
 
 
 # ---------------------------------------------------------------------------------------------- optimizers
@@ -162,6 +175,7 @@ OPTIMIZERS = {
     "mopso": (MOPSO(pop_size=40, n_iter=6, archive_size=15), reference.mopso),
     "mopso_population_400": (MOPSO(pop_size=400, n_iter=4, archive_size=300), reference.mopso),
 }
+PROBLEMS["crowded_front"] = CrowdedFront
 
 
 @pytest.mark.parametrize("problem", list(PROBLEMS))
