@@ -147,7 +147,8 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None) -> di
 
     The record's ``metrics`` are the problem's results and the optimizer's evaluation counts (identical for
     identical seeds and configs); ``timings`` are seconds: the optimizer's (measured here, at the
-    boundary), the problem's own phases (``RunResult.timings``), the rest of the run, and the whole job.
+    boundary), the problem's own phases (``RunResult.timings``), the rest of the run, and the whole job (wall
+    and CPU seconds: ``wall_s``, ``cpu_s``; the run's CPU seconds: ``run_cpu_s``).
     ``optimizer``, if given, is an object to run instead of building ``cfg.optimizer`` (the Python API's).
     """
     config = job_config(cfg)
@@ -165,7 +166,7 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None) -> di
         "overrides": list(spec.overrides),
         "versions": versions(),
     }
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     try:
         validate_top(cfg)
         problem = build(cfg.problem, "problem", spec.problem_name)
@@ -174,15 +175,15 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None) -> di
             optimizer = build(cfg.optimizer, "optimizer", spec.optimizer_name)
         problem_rng, optimizer_rng = streams(int(cfg.seed))
         measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name)
-        run_start = time.perf_counter()
+        run_start, run_start_cpu = time.perf_counter(), time.process_time()
         result = problem.run(measured, problem_rng, progress or NullProgress())
-        run_seconds = time.perf_counter() - run_start
+        run_seconds, run_cpu = time.perf_counter() - run_start, time.process_time() - run_start_cpu
         if result.trace is not None:
             atomic_write_csv(spec.output_dir / "trace.csv", result.trace)
         for name, table in result.tables.items():
             atomic_write_csv(spec.output_dir / f"{name}.csv", table)
         record["metrics"] = {**measured.metrics(), **result.metrics}
-        record["timings"] = _timings(measured, result.timings, run_seconds)
+        record["timings"] = {**_timings(measured, result.timings, run_seconds), "run_cpu_s": run_cpu}
         record["status"] = "ok"
     except (ConfigError, PluginError) as err:
         record["error"] = str(err)
@@ -190,6 +191,7 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None) -> di
         record["error"] = _one_line(err)
         record["traceback"] = traceback.format_exc()
     record["timings"]["wall_s"] = time.perf_counter() - start
+    record["timings"]["cpu_s"] = time.process_time() - start_cpu  # this process's CPU seconds for the job
     record["finished"] = time.time()
     write_record(spec.output_dir, record)
     return record

@@ -12,6 +12,7 @@ import dataclasses
 import difflib
 import functools
 import inspect
+import json
 import math
 import types
 import typing
@@ -190,30 +191,44 @@ def validate_node(node: DictConfig, group: str, name: str | None = None) -> Dict
     """
     if node is None or "_target_" not in node:
         raise ConfigError(group, "has no _target_ (which class to build?)")
-    target = node._target_
+    body = OmegaConf.to_container(node, resolve=True)
+    target = body.pop("_target_")
+    try:
+        _check(group, name, target, json.dumps(body, default=repr))
+    except _Invalid as err:
+        raise ConfigError(*err.args) from None
+    return node
+
+
+class _Invalid(Exception):
+    """A verdict of :func:`_check`: ``(key, message)`` of the :class:`ConfigError` to raise."""
+
+
+@functools.lru_cache(maxsize=256)
+def _check(group: str, name: str | None, target: str, body_json: str) -> None:
+    """Validate a node's body (as JSON) against ``target``'s schema, once per distinct body and process: the
+    jobs of a sweep over seeds share their optimizer and problem nodes (a failed check is not kept)."""
     try:
         schema = schema_for(target)
     except Exception as err:
-        raise ConfigError(f"{group}._target_", f"cannot import {target!r}: {err}") from None
-    body = OmegaConf.to_container(node, resolve=True)
-    body.pop("_target_")
+        raise _Invalid(f"{group}._target_", f"cannot import {target!r}: {err}") from None
+    body = json.loads(body_json)
     bad = _non_finite(body)
     if bad:
-        raise ConfigError(f"{group}{bad[0]}", f"must be a finite number, got {bad[1]}")
+        raise _Invalid(f"{group}{bad[0]}", f"must be a finite number, got {bad[1]}")
     named = [f.name for f in dataclasses.fields(schema)]
     valid = _open_keys(target, schema, body, group) or named
     unknown = [key for key in body if key not in valid]
     if unknown:
         owner = f"{group} {name}" if name else f"{group} {target}"
-        raise ConfigError(f"{group}.{unknown[0]}", unknown_key_message(unknown[0], valid, owner))
+        raise _Invalid(f"{group}.{unknown[0]}", unknown_key_message(unknown[0], valid, owner))
     body = {key: value for key, value in body.items() if key in named}  # the schema types the named ones
     try:
         OmegaConf.merge(OmegaConf.structured(schema), body)
     except OmegaConfBaseException as err:
         key = getattr(err, "full_key", None) or getattr(err, "key", None) or "?"
         message = str(getattr(err, "msg", err)).splitlines()[0]
-        raise ConfigError(f"{group}.{key}", message) from None
-    return node
+        raise _Invalid(f"{group}.{key}", message) from None
 
 
 def validate_top(cfg: DictConfig) -> None:
