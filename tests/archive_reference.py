@@ -337,7 +337,7 @@ def mopso(opt, problem, rng: np.random.Generator) -> Front:
         X = np.clip(X + V, xl, xu)
         F, G = (np.array(A, dtype=float) for A in problem.evaluate(X))
         v = violation(G)
-        pm = opt._mutation_probability(t)
+        pm = opt._mutation_probability(t, T)
         mutated = np.flatnonzero(rng.random(n) < pm)
         if mutated.size:
             j = rng.integers(d, size=mutated.size)

@@ -193,7 +193,7 @@ def test_bearing_only_steps_give_the_reference_fronts():
     from problems.bearing_only.episode import BearingOnlyProblem
     from harness.measure import MeasuredOptimizer
 
-    problem = BearingOnlyProblem(duration=5.0)
+    problem = BearingOnlyProblem(duration=5.0, budget=None)  # the reference loops know no budget
     steps = problem.benchmark_steps(MeasuredOptimizer(NCMOGWO(), np.random.default_rng(0)), np.random.default_rng(1), 4)
     for compiled, loop in [(NCMOGWO(), reference.ncmogwo), (MOPSO(), reference.mopso), (MOAOA(), reference.moaoa)]:
         for step in steps:

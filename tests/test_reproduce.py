@@ -113,3 +113,19 @@ def test_the_screening_runs_end_to_end_at_smoke_size(tmp_path):
     text = (tmp_path / "s" / "readings.md").read_text()
     assert "## Stage 1" in text and "## Stage 2" in text and "Best consistent reading" in text
     assert (tmp_path / "s" / "figures" / "readings_scores.png").stat().st_size > 10_000
+
+
+def test_the_findings_follow_the_rows():
+    from problems.bearing_only.paper.screening_report import findings
+
+    def row(horizon, prior, figure8, chatter_v, score):
+        return {"reading": {"problem.prior": prior, "problem.horizon": horizon}, "consistent": prior == "radians",
+                "figure8": figure8, "min_range": 48.0 if figure8 else 190.0, "numbers_per_run": 1.0,
+                "numbers_mc_time": 0.5, "chatter_v": chatter_v, "chatter_omega_deg": 2.0, "score": score}
+
+    rows = [row(1, "zero_deg", 0.0, 11.0, 0.2), row(50, "radians", 1.0, 2.0, 0.4)]
+    text = "\n".join(findings(rows, []))
+    assert "Mean Fig. 8 share by horizon: 1: 0.00, 50: 1.00" in text
+    assert "in 2 of 2 cells" in text
+    assert "Best consistent cell: prior=radians, horizon=50 (score 0.40)" in text
+    assert "from 2.00 to 11.00 m/s" in text and "Mean |dV| by horizon: 1: 11.00, 50: 2.00 m/s" in text

@@ -149,6 +149,49 @@ def draw_scores(stage1: list[dict], stage2: list[dict], out_dir: Path) -> list[P
     return save(fig, out_dir, "readings_scores")
 
 
+def _share_by(rows: list[dict], key: str, metric: str) -> str:
+    """``value: mean metric`` for every value of one factor of the stage-1 rows."""
+    values = dict.fromkeys(row["reading"][key] for row in rows)
+    return ", ".join(f"{value_text(v)}: {_f(np.nanmean([r[metric] for r in rows if r['reading'][key] == v]))}"
+                     for v in values)
+
+
+def findings(stage1: list[dict], stage2: list[dict]) -> list[str]:
+    """What the scores say, as sentences computed from the rows (so that they follow any rerun)."""
+    if not stage1:
+        return []
+    lines = ["## What the screening says", ""]
+    horizon = "problem.horizon"
+    if horizon in stage1[0]["reading"]:
+        lines.append(f"- **Figure 8 needs a look-ahead.** Mean Fig. 8 share by horizon: {_share_by(stage1, horizon, 'figure8')}; "
+                     f"closest approach (median over cells, m) by horizon: {_share_by(stage1, horizon, 'min_range')}.")
+    both = [r for r in stage1 if np.isfinite(r["numbers_per_run"]) and np.isfinite(r["numbers_mc_time"])]
+    if both:
+        closer = sum(r["numbers_mc_time"] < r["numbers_per_run"] for r in both)
+        lines.append(f"- **The tables' statistic.** `mc_time` is closer to the paper's numbers than `per_run` in "
+                     f"{closer} of {len(both)} cells (median numbers distance {_f(np.median([r['numbers_mc_time'] for r in both]))} "
+                     f"against {_f(np.median([r['numbers_per_run'] for r in both]))}).")
+    consistent = [r for r in stage1 if r["consistent"] and np.isfinite(r["score"])]
+    inconsistent = [r for r in stage1 if not r["consistent"] and np.isfinite(r["score"])]
+    if consistent and inconsistent:
+        lines.append(f"- **Consistent priors.** Best consistent cell: {_short(consistent[0]['reading'])} (score "
+                     f"{_f(consistent[0]['score'])}); best inconsistent: {_short(inconsistent[0]['reading'])} "
+                     f"(score {_f(inconsistent[0]['score'])}).")
+    chatter = [r for r in stage1 if np.isfinite(r["chatter_v"])]
+    if chatter:
+        calm = min(chatter, key=lambda r: r["chatter_v"])
+        lines.append(f"- **Control chatter** (median over runs of the mean |dV| and |d omega| per 0.1 s step): "
+                     f"from {_f(min(r['chatter_v'] for r in chatter))} to {_f(max(r['chatter_v'] for r in chatter))} m/s "
+                     f"and {_f(min(r['chatter_omega_deg'] for r in chatter))} to "
+                     f"{_f(max(r['chatter_omega_deg'] for r in chatter))} deg/s over the cells; the calmest cell "
+                     f"({_short(calm['reading'])}, {_f(calm['chatter_v'])} m/s, {_f(calm['chatter_omega_deg'])} deg/s) "
+                     f"scores {_f(calm['score'])}. Mean |dV| by horizon: {_share_by(chatter, horizon, 'chatter_v')} m/s.")
+    if stage2:
+        lines.append(f"- **Every experiment.** Stage 2 ranks `{stage2[0]['label']}` first (score {_f(stage2[0]['score'])}); "
+                     + "; ".join(f"`{r['label']}` {_f(r['score'])}" for r in stage2[1:]) + ".")
+    return lines + [""]
+
+
 def write_readings(out: Path, stage1, stage1b, stage2, settings: dict, timings: dict, smoke: bool) -> Path:
     figures = draw_scores(stage1, stage2, out / "figures") if stage1 else []
     minutes = {k.split("/")[0]: 0.0 for k in timings}
@@ -176,6 +219,7 @@ def write_readings(out: Path, stage1, stage1b, stage2, settings: dict, timings: 
     if best:
         lines += [f"**Best consistent reading over every experiment:** `{best['label']}` (score {_f(best['score'])}, "
                   f"numbers {_f(best['numbers'])} under `{best['statistic']}`).", ""]
+    lines += findings(stage1, stage2)
     lines += ["## Stage 1: every reading on the default run (NCMOGWOA, Table 5's settings)", ""]
     lines += _stage1_table(stage1) + ["", "Main effects (mean and best score of the cells with each reading):", ""]
     lines += _main_effects(stage1) + [""]
