@@ -98,6 +98,7 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from problems.bearing_only.paper.screening_report import publish, rank_stage1, rank_stage2, write_readings
+    from problems.bearing_only.paper.study import finish
 
     args = parser().parse_args(argv)
     settings = {k: (SMOKE if args.smoke else DEFAULTS)[k] if getattr(args, k) is None else getattr(args, k)
@@ -123,13 +124,7 @@ def main(argv: list[str] | None = None) -> int:
     run(stage2_sweeps(chosen, settings))
     stage2 = rank_stage2({r.label: (r, out / "stage2" / r.label) for r in chosen})
     path = write_readings(out, stage1, stage1b, stage2, settings, recorded_timings(out), args.smoke)
-    print(f"wrote {path}")
-    if args.publish:
-        print(f"published {publish(out, Path(__file__).resolve().parents[3])}")
-    if failures:
-        print(f"error: some jobs failed in {', '.join(failures)} (see {out / 'sweeps.log'})", file=sys.stderr)
-        return 1
-    return 0
+    return finish(path, publish if args.publish else None, failures, out)
 
 
 if __name__ == "__main__":

@@ -95,8 +95,13 @@ def main(argv: list[str] | None = None) -> int:
     }
     directories = list(dict.fromkeys(s.directory.split("/", 1)[1] for s in chosen))
     path = write_reproduction(out, directories, total, settings)
+    return finish(path, publish if args.publish else None, failures, out)
+
+
+def finish(path: Path, publish, failures: list[str], out: Path) -> int:
+    """Say what was written, publish it into the repository if asked, and exit 1 if any job failed."""
     print(f"wrote {path}")
-    if args.publish:
+    if publish is not None:
         print(f"published {publish(out, Path(__file__).resolve().parents[3])}")
     if failures:
         print(f"error: some jobs failed in {', '.join(failures)} (see {out / 'sweeps.log'})", file=sys.stderr)
