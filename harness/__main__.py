@@ -100,18 +100,16 @@ def main() -> None:
     if problem:
         print(problem, file=sys.stderr)
         sys.exit(2)
-    from harness import app
+    from harness import app, multirun
 
     try:
         app.task()
     except KeyboardInterrupt:
-        from harness import multirun
-
         multirun.stop_progress()
         where = f" into {app.sweep_dir}" if app.sweep_dir else ""
         print(f"\ninterrupted: finished jobs kept their records; rerun the same command{where} to finish", file=sys.stderr)
         sys.exit(130)
-    if app.failures:
+    if multirun.failures:
         sys.exit(1)
 
 

@@ -19,6 +19,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from harness import ledger
+from harness import multirun as callback
 from harness.claims import describe
 from harness.config import CONFIG_DIR
 from harness.progress import terminal_progress
@@ -28,8 +29,6 @@ log = logging.getLogger("harness")
 #: run-only keys ``python -m harness`` adds to every command line (not part of a record's overrides)
 ADDED_KEYS = ("launch_dir=", "sweep_id=")
 
-#: set by the task (single runs) and by the sweep callback (multiruns); read by ``__main__``
-failures: list[str] = []
 #: the running sweep's directory, to tell an interrupted user where to resume
 sweep_dir: str | None = None
 
@@ -47,8 +46,6 @@ def task(cfg: DictConfig) -> dict:
     if multirun:
         global sweep_dir
         sweep_dir = hydra_cfg.sweep.dir
-    from harness import multirun as callback
-
     sweep_id = cfg.sweep_id or callback.current_sweep_id
     progress = terminal_progress(enabled=cfg.progress and not multirun)
     outcome = run_once(cfg, spec, progress, resume=multirun and cfg.resume, sweep_id=sweep_id)
@@ -66,12 +63,12 @@ def task(cfg: DictConfig) -> dict:
 
 def _report_single(outcome: Outcome, line: str, spec: JobSpec, cfg: DictConfig) -> None:
     if outcome.status == "claimed":
-        failures.append(str(spec.output_dir))
+        callback.failures.append(str(spec.output_dir))
         print(f"error: {spec.output_dir} is claimed by a running job ({describe(outcome.holder or {})})", file=sys.stderr)
         return
     record = outcome.record
     if record["status"] != "ok":
-        failures.append(str(spec.output_dir))
+        callback.failures.append(str(spec.output_dir))
         print(f"error: {record['error']}", file=sys.stderr)
         print(f"(failed record: {spec.output_dir / 'record.json'})", file=sys.stderr)
         return

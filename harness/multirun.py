@@ -23,6 +23,9 @@ from harness.records import read_records, warnings_as_lines
 
 #: the sweep id of the multirun in progress when ``python -m harness`` did not set one (jobs in this process)
 current_sweep_id = ""
+#: the failed jobs' directories of this process: set by the task (single runs) and by this callback
+#: (multiruns); read by ``__main__`` for the exit code
+failures: list[str] = []
 #: the progress display of the multirun in progress (``__main__`` stops it on Ctrl-C)
 active: "SweepProgress | None" = None  # noqa: F821
 
@@ -59,13 +62,11 @@ class SweepSummary(Callback):
         active = SweepProgress(Path(config.hydra.sweep.dir), self.sweep_id, job_count(config))
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
-        from harness import app
-
         total = active.total if active is not None else None
         jobs = stop_progress()
         report = OmegaConf.to_container(config.report, resolve=True)
         failed, _ = finish(Path(config.hydra.sweep.dir), self.sweep_id, jobs, total, report)
-        app.failures.extend(failed)
+        failures.extend(failed)
 
 
 def finish(sweep_dir: Path, sweep_id: str, jobs: list[dict], total: int | None, report: dict):

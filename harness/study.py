@@ -78,3 +78,15 @@ def run_sweeps(sweeps: list[Sweep], out: Path, jobs: int, extra: list[str]) -> t
         if code != 0 and sweep.directory not in failures:
             failures.append(sweep.directory)
     return total, failures
+
+
+def finish(path: Path, publish, failures: list[str], out: Path, repo: Path) -> int:
+    """The end of a study's command: say what was written, ``publish(out, repo)`` it if given, and return 1
+    (naming the sweeps) if any job failed."""
+    print(f"wrote {path}")
+    if publish is not None:
+        print(f"published {publish(out, repo)}")
+    if failures:
+        print(f"error: some jobs failed in {', '.join(failures)} (see {out / 'sweeps.log'})", file=sys.stderr)
+        return 1
+    return 0

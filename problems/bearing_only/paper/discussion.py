@@ -11,8 +11,16 @@ import pandas as pd
 from harness.arms import group_records
 from harness.metrics import generational_distance, inverted_generational_distance
 from harness.montecarlo import summaries
-from problems.bearing_only.paper.reproduction import ok_runs
+from harness.records import read_records, records_table
 from problems.bearing_only.paper.scores import reported
+
+
+def ok_runs(out: Path, reading: str, sweep: str) -> tuple[list[dict], pd.DataFrame]:
+    """The records of one sweep of one reading, and the table of its ``ok`` runs."""
+    directory = out / reading / sweep
+    records = read_records(directory) if directory.exists() else []
+    table = records_table(records) if records else pd.DataFrame()
+    return records, (table[table["status"] == "ok"] if len(table) else table)
 
 
 def _paper(table: int, group: str, metric: str, statistic: str = "mean") -> float:

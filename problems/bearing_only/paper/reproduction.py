@@ -15,9 +15,9 @@ import pandas as pd
 
 from harness import report
 from harness.config import compose
-from harness.records import read_records, records_table
 from harness.report.cells import MISSING, centre_spread, reference_cell
 from problems.bearing_only.paper.claims import RULE, Claim, experiment_claims
+from problems.bearing_only.paper.discussion import discussion_section, ok_runs
 
 EXPERIMENTS = ("table2", "table3", "fig11", "table5", "table6")
 #: which sweep directory an experiment reads (table6 is reported from table5's sweep)
@@ -84,13 +84,6 @@ def markdown_table(summary: pd.DataFrame, key: str, metrics: list[str]) -> str:
     return "\n".join(lines)
 
 
-def ok_runs(out: Path, reading: str, sweep: str) -> tuple[list[dict], pd.DataFrame]:
-    directory = out / reading / sweep
-    records = read_records(directory) if directory.exists() else []
-    table = records_table(records) if records else pd.DataFrame()
-    return records, (table[table["status"] == "ok"] if len(table) else table)
-
-
 def experiment_section(name: str, out: Path, readings: list[str], figures_dir: Path) -> tuple[str, dict[str, list[Claim]]]:
     sweep = SWEEP_OF.get(name, name)
     settings = preset_report(name)
@@ -144,7 +137,6 @@ def claims_table(claims: dict[str, dict[str, list[Claim]]], readings: list[str])
 
 
 def write_reproduction(out: Path, directories: list[str], timings: dict[str, float], settings: dict) -> Path:
-    from problems.bearing_only.paper.discussion import discussion_section
 
     readings = settings["readings"]
     names = [n for n in EXPERIMENTS if SWEEP_OF.get(n, n) in directories]

@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from harness.records import read_records
-from harness.study import Sweep, recorded_timings, run_sweeps
+from harness.study import Sweep, finish, recorded_timings, run_sweeps
+from problems.bearing_only.paper import REPO
 
 #: the factorial of stage 1: config key -> the readings screened
 FACTORS = {
@@ -98,7 +99,6 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from problems.bearing_only.paper.screening_report import publish, rank_stage1, rank_stage2, write_readings
-    from problems.bearing_only.paper.study import finish
 
     args = parser().parse_args(argv)
     settings = {k: (SMOKE if args.smoke else DEFAULTS)[k] if getattr(args, k) is None else getattr(args, k)
@@ -124,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
     run(stage2_sweeps(chosen, settings))
     stage2 = rank_stage2({r.label: (r, out / "stage2" / r.label) for r in chosen})
     path = write_readings(out, stage1, stage1b, stage2, settings, recorded_timings(out), args.smoke)
-    return finish(path, publish if args.publish else None, failures, out)
+    return finish(path, publish if args.publish else None, failures, out, REPO)
 
 
 if __name__ == "__main__":

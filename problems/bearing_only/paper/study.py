@@ -22,7 +22,8 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from harness.study import Sweep, recorded_timings, run_sweeps
+from harness.study import Sweep, finish, recorded_timings, run_sweeps
+from problems.bearing_only.paper import REPO
 
 #: (sweep, the setting that gives its number of seeds): the slow arms of the optimizer comparison run as
 #: sweeps of their own, so that the seeds of any arm can be changed alone
@@ -95,18 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     directories = list(dict.fromkeys(s.directory.split("/", 1)[1] for s in chosen))
     path = write_reproduction(out, directories, total, settings)
-    return finish(path, publish if args.publish else None, failures, out)
-
-
-def finish(path: Path, publish, failures: list[str], out: Path) -> int:
-    """Say what was written, publish it into the repository if asked, and exit 1 if any job failed."""
-    print(f"wrote {path}")
-    if publish is not None:
-        print(f"published {publish(out, Path(__file__).resolve().parents[3])}")
-    if failures:
-        print(f"error: some jobs failed in {', '.join(failures)} (see {out / 'sweeps.log'})", file=sys.stderr)
-        return 1
-    return 0
+    return finish(path, publish if args.publish else None, failures, out, REPO)
 
 
 if __name__ == "__main__":
