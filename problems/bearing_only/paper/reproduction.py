@@ -136,6 +136,21 @@ def claims_table(claims: dict[str, dict[str, list[Claim]]], readings: list[str])
     return lines
 
 
+def seeds_run(out: Path, reading: str, directory: str) -> str:
+    """How many ``ok`` seeds each arm of one sweep directory has, per optimizer (``min-max`` over its arms),
+    as the records say: a resumed or partial run reports what it holds, not what was asked."""
+    records, _ = ok_runs(out, reading, directory)
+    arms: dict[tuple, set] = {}
+    for r in records:
+        if r.get("status") == "ok":
+            arm = (r["optimizer"], *sorted(o for o in r.get("overrides", []) if not o.startswith("seed=")))
+            arms.setdefault(arm, set()).add(r["seed"])
+    by_optimizer: dict[str, list[int]] = {}
+    for arm, seeds in arms.items():
+        by_optimizer.setdefault(arm[0], []).append(len(seeds))
+    return ", ".join(f"{name} {min(n)}" + (f"-{max(n)}" if max(n) != min(n) else "") for name, n in by_optimizer.items())
+
+
 def write_reproduction(out: Path, directories: list[str], timings: dict[str, float], settings: dict) -> Path:
 
     readings = settings["readings"]
@@ -148,11 +163,14 @@ def write_reproduction(out: Path, directories: list[str], timings: dict[str, flo
     header = [
         "# Reproduction of Peng et al. (2024), Biomimetics 9(9) 510",
         "",
-        "Made by `python -m harness.reproduce" + (" --smoke" if settings["smoke"] else "") + "`: "
-        f"{settings['seeds']} seeds per arm (SQP {settings['sqp_seeds']}, NSGA-II {settings['nsga2_seeds']}), every arm "
+        "Made by `python -m harness.reproduce" + (" --smoke" if settings["smoke"] else "") + "`: every arm "
         f"at the same evaluations per step, under the readings {', '.join(f'`{r}`' for r in readings)}; overrides "
         f"{settings['extra'] or 'none'}; {settings['jobs']} parallel jobs on {settings['machine']}; the sweeps took "
         + ", ".join(f"{r} {m:.1f} min" for r, m in minutes.items()) + f" (total {sum(minutes.values()):.1f} min).",
+        "",
+        "Seeds per arm, as the records hold them:",
+        "",
+        *[f"- `{r}`: " + "; ".join(f"{d}: {seeds_run(out, r, d) or 'none'}" for d in directories) for r in readings],
         "",
         "Readings (docs/bearing_only.md lists every switch with the sentence it reads; docs/readings.md ranks them "
         "against the paper): `default` is the problem's defaults, the best consistent reading of the screening; "
