@@ -151,6 +151,16 @@ def seeds_run(out: Path, reading: str, directory: str) -> str:
     return ", ".join(f"{name} {min(n)}" + (f"-{max(n)}" if max(n) != min(n) else "") for name, n in by_optimizer.items())
 
 
+def job_cpu_minutes(out: Path, reading: str, directories: list[str]) -> float:
+    """The CPU minutes the ``ok`` jobs of one reading spent, summed from their records (``timings.cpu_s``):
+    the cost of the runs whatever else shared the machine, and however many times the study was resumed."""
+    seconds = 0.0
+    for directory in directories:
+        records, _ = ok_runs(out, reading, directory)
+        seconds += sum((r.get("timings") or {}).get("cpu_s") or 0.0 for r in records if r.get("status") == "ok")
+    return seconds / 60
+
+
 def write_reproduction(out: Path, directories: list[str], timings: dict[str, float], settings: dict) -> Path:
 
     readings = settings["readings"]
@@ -166,7 +176,9 @@ def write_reproduction(out: Path, directories: list[str], timings: dict[str, flo
         "Made by `python -m harness.reproduce" + (" --smoke" if settings["smoke"] else "") + "`: every arm "
         f"at the same evaluations per step, under the readings {', '.join(f'`{r}`' for r in readings)}; overrides "
         f"{settings['extra'] or 'none'}; {settings['jobs']} parallel jobs on {settings['machine']}; the sweeps took "
-        + ", ".join(f"{r} {m:.1f} min" for r, m in minutes.items()) + f" (total {sum(minutes.values()):.1f} min).",
+        + ", ".join(f"{r} {m:.1f} min" for r, m in minutes.items()) + f" (total {sum(minutes.values()):.1f} min of wall "
+        "time, with whatever else the machine ran); the jobs' own CPU time, from their records: "
+        + ", ".join(f"{r} {job_cpu_minutes(out, r, directories):.1f} min" for r in readings) + ".",
         "",
         "Seeds per arm, as the records hold them:",
         "",
