@@ -43,9 +43,10 @@ planner_target: measured # measured: p_U + R_hat [cos a_p, sin a_p] (SPEC); trut
 r_safe: 50.0             # m (Table 1)
 r_switch: 300.0          # m (Table 1)
 selection: two_stage     # two_stage (eq. 47) | tcm (sec. 5.3, 5.4) | min_f1 [switch]
-topsis: vector           # TOPSIS normalisation: vector (textbook) | minmax [switch]
+topsis: minmax           # TOPSIS normalisation: vector (textbook) | minmax [switch]; the readings marked
+                         # [switch] default to the screening's best consistent reading (conf/reading/default.yaml)
 integrator: exact        # exact zero-order-hold arc (SPEC reading) | euler [switch]
-horizon: 1               # steps the step problem predicts, holding the control [switch]
+horizon: 50              # steps the step problem predicts, holding the control [switch]
 budget: 1100             # evaluations per control step for every optimizer: 100 x (10 + 1) (SPEC 8); null: each optimizer's own
 
 # --- evaluation (SPEC 4, 6, 7) ---
