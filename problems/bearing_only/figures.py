@@ -71,7 +71,9 @@ def draw_figure8(trace: pd.DataFrame, record: dict, title: str | None = None):
 
     c = ax["c"]
     c.plot(t, trace["pos_err"], color="C3", label="|p_hat - p_T|")
-    c.plot(t, trace["crlb_pos"], "k--", lw=1, label="posterior CRLB")
+    x0 = ((record.get("config") or {}).get("problem") or {}).get("x0", "fixed")
+    # the bound is on the Monte Carlo RMSE over first estimates drawn from P0; a fixed one can beat it
+    c.plot(t, trace["crlb_pos"], "k--", lw=1, label="posterior CRLB" + ("" if x0 == "random" else " (a bound only for x0=random)"))
     c.set(ylabel="m", title="(c) localization error")
     c.legend(fontsize=7)
 
