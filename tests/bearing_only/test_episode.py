@@ -119,11 +119,12 @@ def test_true_range_never_falls_below_r_safe_by_more_than_a_step():
 def test_true_range_below_r_safe_only_by_the_planners_target_error():
     """In the measured geometry, G2 (R' >= R_safe about the planner's point p_tilde) bounds the true next range:
     ``|p_T - p_U'| >= R_safe - |p_tilde - p_T|`` at every feasible step (triangle inequality; the integrator
-    is exact, so the predicted p_U' is where the UAV goes). Started 70 m out, nearly tangential, with the tight
+    is exact, so the predicted p_U' is where the UAV goes; a one-step horizon, so G2 is on the next range).
+    Started 70 m out, nearly tangential, with the tight
     zero-degree bias prior, whose bias error keeps the planner's point off the target (the bound is exercised).
     """
     result = run_episode(
-        RandomSearch(300), seed=0, duration=60.0, front_every=0, prior="zero_deg",
+        RandomSearch(300), seed=0, duration=60.0, front_every=0, prior="zero_deg", horizon=1,
         uav_x0=430.0, uav_y0=500.0, theta0=-85.0, estimate_x0=500.0, estimate_y0=500.0,
     )
     trace = result.trace
