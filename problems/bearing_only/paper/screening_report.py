@@ -189,7 +189,18 @@ def findings(stage1: list[dict], stage2: list[dict]) -> list[str]:
     if stage2:
         lines.append(f"- **Every experiment.** Stage 2 ranks `{stage2[0]['label']}` first (score {_f(stage2[0]['score'])}); "
                      + "; ".join(f"`{r['label']}` {_f(r['score'])}" for r in stage2[1:]) + ".")
+    if len(stage2) > 1:
+        lines.append("- **What separates the first two.** " + _difference(stage2[0], stage2[1]))
     return lines + [""]
+
+
+def _difference(first: dict, second: dict) -> str:
+    """The score's parts on which the first two stage-2 readings differ, so a reader can weigh the verdict."""
+    parts = [("numbers", "numbers")] + [(k, k.replace("_", " ")) for k in BEHAVIOUR_2] + [("table6_tau", "Table 6 tau")]
+    differ = [f"{label} {_f(first[k])} against {_f(second[k])}" for k, label in parts
+              if np.isfinite(first[k]) and np.isfinite(second[k]) and abs(first[k] - second[k]) > 1e-9]
+    return (f"`{first['label']}` against `{second['label']}`: " + ("; ".join(differ) or "nothing") +
+            " (numbers: lower is closer to the paper; a behaviour share of 1 is met in every run or test).")
 
 
 def write_readings(out: Path, stage1, stage1b, stage2, settings: dict, timings: dict, smoke: bool) -> Path:
