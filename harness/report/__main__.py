@@ -38,7 +38,9 @@ def parser() -> argparse.ArgumentParser:
         help="the arm to compare with: a value of the last --by key or a full arm label (default: the first arm)",
     )
     parser.add_argument(
-        "--stat", choices=list(CELL_STATISTICS), default="mean", help="LaTeX cells: mean (std) or median (IQR)"
+        "--stat", choices=list(CELL_STATISTICS), default="mean",
+        help="table cells: mean (std), median (IQR), or for error curves the Monte Carlo RMSE over runs and time "
+             "(mc_time) or the curve's mean over time (mc_mean), each with its std over time"
     )
     parser.add_argument(
         "--reference", metavar="NAME_OR_FILE",
