@@ -72,6 +72,7 @@ def run_sweeps(sweeps: list[Sweep], out: Path, jobs: int, extra: list[str]) -> t
         print(f"{sweep.directory} ({' '.join(sweep.overrides) or 'all arms'}, {sweep.seeds} seeds): running into "
               f"{sweep_dir} (log: {log})", flush=True)
         code, seconds = _run(sweep_command(sweep, sweep_dir, jobs, extra), log)
+        total = recorded_timings(out)  # read again: another study may have written into this folder meanwhile
         total[sweep.directory] = total.get(sweep.directory, 0.0) + seconds
         atomic_write_text(out / "timings.json", json.dumps(total, indent=1))
         print(f"{sweep.directory}: exit {code} after {seconds:.0f} s", flush=True)
