@@ -15,6 +15,7 @@ import pandas as pd
 
 from harness import report
 from harness.config import compose
+from harness.records import read_records
 from harness.report.cells import MISSING, centre_spread, reference_cell
 from problems.bearing_only.paper.claims import RULE, Claim, experiment_claims
 from problems.bearing_only.paper.discussion import discussion_section, ok_runs
@@ -136,29 +137,26 @@ def claims_table(claims: dict[str, dict[str, list[Claim]]], readings: list[str])
     return lines
 
 
-def seeds_run(out: Path, reading: str, directory: str) -> str:
-    """How many ``ok`` seeds each arm of one sweep directory has, per optimizer (``min-max`` over its arms),
-    as the records say: a resumed or partial run reports what it holds, not what was asked."""
-    records, _ = ok_runs(out, reading, directory)
-    arms: dict[tuple, set] = {}
-    for r in records:
-        if r.get("status") == "ok":
+def held(out: Path, reading: str, directories: list[str]) -> tuple[list[str], float]:
+    """What one reading's records hold, in one pass over them: per sweep directory, how many ``ok`` seeds each
+    arm has per optimizer (``min-max`` over its arms), and the CPU minutes its ``ok`` jobs spent
+    (``timings.cpu_s``): a resumed or partial run reports what it has, whatever else shared the machine."""
+    lines, seconds = [], 0.0
+    for directory in directories:
+        folder = out / reading / directory
+        ok = [r for r in (read_records(folder) if folder.exists() else []) if r.get("status") == "ok"]
+        seconds += sum((r.get("timings") or {}).get("cpu_s") or 0.0 for r in ok)
+        arms: dict[tuple, set] = {}
+        for r in ok:
             arm = (r["optimizer"], *sorted(o for o in r.get("overrides", []) if not o.startswith("seed=")))
             arms.setdefault(arm, set()).add(r["seed"])
-    by_optimizer: dict[str, list[int]] = {}
-    for arm, seeds in arms.items():
-        by_optimizer.setdefault(arm[0], []).append(len(seeds))
-    return ", ".join(f"{name} {min(n)}" + (f"-{max(n)}" if max(n) != min(n) else "") for name, n in by_optimizer.items())
-
-
-def job_cpu_minutes(out: Path, reading: str, directories: list[str]) -> float:
-    """The CPU minutes the ``ok`` jobs of one reading spent, summed from their records (``timings.cpu_s``):
-    the cost of the runs whatever else shared the machine, and however many times the study was resumed."""
-    seconds = 0.0
-    for directory in directories:
-        records, _ = ok_runs(out, reading, directory)
-        seconds += sum((r.get("timings") or {}).get("cpu_s") or 0.0 for r in records if r.get("status") == "ok")
-    return seconds / 60
+        by_optimizer: dict[str, list[int]] = {}
+        for arm, seeds in arms.items():
+            by_optimizer.setdefault(arm[0], []).append(len(seeds))
+        counts = ", ".join(f"{name} {min(n)}" + (f"-{max(n)}" if max(n) != min(n) else "")
+                           for name, n in by_optimizer.items())
+        lines.append(f"{directory}: {counts or 'none'}")
+    return lines, seconds / 60
 
 
 def write_reproduction(out: Path, directories: list[str], timings: dict[str, float], settings: dict) -> Path:
@@ -170,6 +168,7 @@ def write_reproduction(out: Path, directories: list[str], timings: dict[str, flo
         text, claims[name] = experiment_section(name, out, readings, out / "figures")
         sections.append(text)
     minutes = {r: sum(v for k, v in timings.items() if k.startswith(f"{r}/")) / 60 for r in readings}
+    holdings = {r: held(out, r, directories) for r in readings}
     header = [
         "# Reproduction of Peng et al. (2024), Biomimetics 9(9) 510",
         "",
@@ -178,11 +177,11 @@ def write_reproduction(out: Path, directories: list[str], timings: dict[str, flo
         f"{settings['extra'] or 'none'}; {settings['jobs']} parallel jobs on {settings['machine']}; the sweeps took "
         + ", ".join(f"{r} {m:.1f} min" for r, m in minutes.items()) + f" (total {sum(minutes.values()):.1f} min of wall "
         "time, with whatever else the machine ran); the jobs' own CPU time, from their records: "
-        + ", ".join(f"{r} {job_cpu_minutes(out, r, directories):.1f} min" for r in readings) + ".",
+        + ", ".join(f"{r} {holdings[r][1]:.1f} min" for r in readings) + ".",
         "",
         "Seeds per arm, as the records hold them:",
         "",
-        *[f"- `{r}`: " + "; ".join(f"{d}: {seeds_run(out, r, d) or 'none'}" for d in directories) for r in readings],
+        *[f"- `{r}`: " + "; ".join(holdings[r][0]) for r in readings],
         "",
         "Readings (docs/bearing_only.md lists every switch with the sentence it reads; docs/readings.md ranks them "
         "against the paper): `default` is the problem's defaults, the best consistent reading of the screening; "
