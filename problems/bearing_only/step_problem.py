@@ -29,6 +29,8 @@ from .cbf import cbf_margin
 from .geometry import wrap
 from .kinematics import INTEGRATORS, propagate, unit_speed_step
 
+_kernels = None  # .step_kernels, imported at the first evaluation (numba's import is not paid at start-up)
+
 
 @dataclass(frozen=True)
 class StepSettings:
@@ -118,14 +120,17 @@ class StepProblem(MOProblem):
         return range1 - s.r_safe, f2, g1, s.r_safe - range1
 
     def evaluate(self, X):
-        X = np.asarray(X, dtype=float)
-        delta = X[:, 2] if self.settings.fixed_delta is None else self.settings.fixed_delta
-        f1, f2, g1, g2 = self.objectives(X[:, 0], X[:, 1], delta)
-        F = np.empty((len(X), 2))
-        F[:, 0], F[:, 1] = f1, f2
-        G = np.empty((len(X), 2))
-        G[:, 0], G[:, 1] = g1, g2
-        return F, G
+        """``F, G`` of the rows of ``X``: :meth:`objectives` compiled (:mod:`.step_kernels`, bit for bit the same)."""
+        global _kernels
+        if _kernels is None:
+            from . import step_kernels as _kernels
+        s = self.settings
+        fixed = s.fixed_delta is not None
+        return _kernels.evaluate_rows(
+            np.ascontiguousarray(X, dtype=float), float(s.fixed_delta) if fixed else 0.0, fixed, self.x, self.y,
+            self._cos_theta, self._sin_theta, self.target_x, self.target_y, self._sin2_sep, self._sin_sq_sep,
+            s.r_safe, s.dt, s.horizon, _kernels.EULER if s.integrator == "euler" else _kernels.EXACT,
+        )
 
     def margin(self, turn_rate: float, delta: float) -> float:
         """CBF margin (>= 0 feasible) of a control in this problem's (the planner's) geometry."""
