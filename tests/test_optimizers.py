@@ -158,6 +158,7 @@ def test_sqp_sends_every_point_slsqp_visits_through_the_counted_evaluate(monkeyp
     import optimizers.sqp as sqp_module
 
     visited: list[np.ndarray] = []
+    answers: set[tuple] = set()
     real_minimize = sqp_module.scipy_minimize
 
     def spying_minimize(fun, x0, jac=None, **kwargs):
@@ -169,7 +170,9 @@ def test_sqp_sends_every_point_slsqp_visits_through_the_counted_evaluate(monkeyp
             visited.append(np.clip(np.array(u, dtype=float), 0.0, 1.0))
             return jac(u)
 
-        return real_minimize(seen_fun, x0, jac=seen_jac, **kwargs)
+        result = real_minimize(seen_fun, x0, jac=seen_jac, **kwargs)
+        answers.add(tuple(result.x))
+        return result
 
     monkeypatch.setattr(sqp_module, "scipy_minimize", spying_minimize)
     problem = Recording()
@@ -182,7 +185,9 @@ def test_sqp_sends_every_point_slsqp_visits_through_the_counted_evaluate(monkeyp
     assert visited and not missing, f"{len(missing)} points SLSQP asked for were not evaluated by the problem"
     # finite differences are counted: at least n_var extra rows per gradient SLSQP asked for
     assert measured.n_evals >= 6 + 6 * problem.n_var
-    assert len(front) >= 2
+    # the subproblems reach different answers; how many of them the strict rule G <= 0 keeps depends on the
+    # last bits of LAPACK's arithmetic on this CPU (answers on the constraint's boundary), so only one is asked
+    assert len(answers) >= 4 and len(front) >= 1
 
 
 def test_sqp_finite_difference_gradients_match_the_analytic_ones():

@@ -1,8 +1,9 @@
 """The compiled (numba) filter behind :meth:`.reference_front.ReferenceFrontGrid.front`, imported on the first
 front (numba costs half a second to import; cached on disk, see :mod:`harness.dominance_kernels`).
 
-The objectives themselves stay numpy's (the step problem's one implementation of them); this kernel only
-picks the grid points to keep, in one pass over the grid instead of a dozen array passes.
+The grid's objectives stay numpy's (:meth:`.step_problem.StepProblem.objectives` broadcast over the grid; the
+optimizers' rows go through :mod:`.step_kernels`, bit for bit the same); this kernel only picks the grid points
+to keep, in one pass over the grid instead of a dozen array passes.
 """
 
 from __future__ import annotations

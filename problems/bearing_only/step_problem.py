@@ -119,6 +119,14 @@ class StepProblem(MOProblem):
         g1 = turn_rate * self._sin2_sep - delta * self._sin_sq_sep
         return range1 - s.r_safe, f2, g1, s.r_safe - range1
 
+    def evaluate_numpy(self, X):
+        """``F, G`` of the rows of ``X`` by :meth:`objectives`: the numpy form the compiled :meth:`evaluate` is
+        tested against (``tests/bearing_only/test_step_kernels.py``, ``benchmarks/step_evaluation.py``)."""
+        X = np.asarray(X, dtype=float)
+        delta = X[:, 2] if self.settings.fixed_delta is None else self.settings.fixed_delta
+        f1, f2, g1, g2 = self.objectives(X[:, 0], X[:, 1], delta)
+        return np.column_stack((f1, f2)), np.column_stack((g1, g2))
+
     def evaluate(self, X):
         """``F, G`` of the rows of ``X``: :meth:`objectives` compiled (:mod:`.step_kernels`, bit for bit the same)."""
         global _kernels

@@ -7,13 +7,6 @@ from problems.bearing_only.step_problem import StepProblem
 from tests.bearing_only.test_step_problem import DEG, STATES, settings
 
 
-def numpy_evaluate(problem: StepProblem, X: np.ndarray):
-    """The numpy form: :meth:`StepProblem.objectives` on the columns of ``X``."""
-    delta = X[:, 2] if problem.settings.fixed_delta is None else problem.settings.fixed_delta
-    f1, f2, g1, g2 = problem.objectives(X[:, 0], X[:, 1], delta)
-    return np.column_stack((f1, f2)), np.column_stack((g1, g2))
-
-
 @pytest.mark.parametrize("integrator", ["exact", "euler"])
 @pytest.mark.parametrize("horizon", [1, 50])
 @pytest.mark.parametrize("fixed_delta", [None, 0.05])
@@ -27,7 +20,7 @@ def test_compiled_evaluation_is_numpys_bit_for_bit(integrator, horizon, fixed_de
     for x, y, theta in STATES:
         problem = StepProblem(s, x, y, theta, 470.0, 530.0)
         F, G = problem.evaluate(X)
-        F_ref, G_ref = numpy_evaluate(problem, X)
+        F_ref, G_ref = problem.evaluate_numpy(X)
         assert np.array_equal(F, F_ref) and np.array_equal(G, G_ref)
         # one row at a time, as SQP asks, and a non-contiguous view give the same rows
         F1, G1 = problem.evaluate(X[7:8])
