@@ -17,16 +17,9 @@ import time
 
 import numpy as np
 
-from harness.config import compose, group_options
-from harness.measure import MeasuredOptimizer
-from harness.runner import streams
+from harness.config import group_options
+from library_floors import _build, step_problems  # this folder's: run as a script from the repository root
 from problems.bearing_only.step_problem import StepProblem
-
-
-def _build(overrides: list[str], group: str):
-    from hydra.utils import instantiate
-
-    return instantiate(compose(overrides)[group], _convert_="all")
 
 
 def main() -> None:
@@ -34,8 +27,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=4, help="rounds per form, the first a warm-up")
     parser.add_argument("--optimizers", nargs="+", default=group_options("optimizer"))
     args = parser.parse_args()
-    problem = _build([], "problem")
-    steps = problem.benchmark_steps(MeasuredOptimizer(_build([], "optimizer"), streams(0)[1]), streams(0)[0], 20)
+    _, steps = step_problems(20)
     forms = {"numpy": StepProblem.evaluate_numpy, "compiled": StepProblem.evaluate}
     print(f"Machine: {platform.machine()}, Python {platform.python_version()}, numpy {np.__version__}; "
           f"{len(steps)} step problems, CPU ms per step, median of {args.rounds - 1} rounds after a warm-up.\n")

@@ -30,7 +30,8 @@ was given a value at, and no further subproblem starts. When the sweep of ``n_po
 budget left (SLSQP stops early when it converges), further sweeps run from new random start points at random
 epsilon levels (random weights for ``weighted_sum``) until the budget is spent: at the bearing-only problem's
 1100 per step that is about 78 subproblems at horizon 1 (at the default 50 the budget ends inside the first
-sweep, after about 31). Without a budget one sweep runs and the count varies from call to call: on the 3-variable step problem typically 650-750 per call (the 50 start points included).
+sweep, after about 31). Without a budget one sweep runs and the count varies from call to call: on the
+3-variable step problem typically 650-750 per call (the 50 start points included).
 
 Readings:
 

@@ -17,13 +17,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-EXACT, EULER = 0, 1
+from .kinematics import INTEGRATORS
+
+#: the integrator codes ``StepSettings.integrator_code`` passes: positions in ``kinematics.INTEGRATORS``
+EXACT = INTEGRATORS.index("exact")
 
 
 @njit(cache=True)
 def evaluate_rows(X, fixed_delta, has_fixed_delta, x, y, cos_theta, sin_theta, target_x, target_y,
                   sin2_sep, sin_sq_sep, r_safe, dt, horizon, integrator):
-    """``(F, G)`` of the rows of ``X`` (speed m/s, turn rate rad/s[, delta 1/s]); see ``StepProblem``."""
+    """``(F, G)`` of the rows of ``X`` (speed m/s, turn rate rad/s[, delta 1/s]); see ``StepProblem``.
+    ``integrator``: ``EXACT``, else Euler."""
     n = X.shape[0]
     F = np.empty((n, 2))
     G = np.empty((n, 2))

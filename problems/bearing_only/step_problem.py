@@ -54,6 +54,9 @@ class StepSettings:
         if self.integrator not in INTEGRATORS:
             raise ValueError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
         object.__setattr__(self, "max_evals", validated_budget(self.max_evals))
+        # what the compiled evaluation takes, derived once per episode rather than at every call
+        object.__setattr__(self, "integrator_code", INTEGRATORS.index(self.integrator))
+        object.__setattr__(self, "kernel_delta", 0.0 if self.fixed_delta is None else float(self.fixed_delta))
         if self.fixed_delta is None:
             xl, xu = [self.v_min, self.omega_min, self.delta_min], [self.v_max, self.omega_max, self.delta_max]
         else:
@@ -133,11 +136,10 @@ class StepProblem(MOProblem):
         if _kernels is None:
             from . import step_kernels as _kernels
         s = self.settings
-        fixed = s.fixed_delta is not None
         return _kernels.evaluate_rows(
-            np.ascontiguousarray(X, dtype=float), float(s.fixed_delta) if fixed else 0.0, fixed, self.x, self.y,
+            np.ascontiguousarray(X, dtype=float), s.kernel_delta, s.fixed_delta is not None, self.x, self.y,
             self._cos_theta, self._sin_theta, self.target_x, self.target_y, self._sin2_sep, self._sin_sq_sep,
-            s.r_safe, s.dt, s.horizon, _kernels.EULER if s.integrator == "euler" else _kernels.EXACT,
+            s.r_safe, s.dt, s.horizon, s.integrator_code,
         )
 
     def margin(self, turn_rate: float, delta: float) -> float:
