@@ -161,21 +161,26 @@ def unique_rows_mask(X: np.ndarray) -> np.ndarray:
     return kernels().unique_rows_mask(_floats(X))
 
 
+def compiled_filter_applies(*objectives: np.ndarray) -> bool:
+    """The route of an archive filter, chosen before its kernel is called: the compiled two-objective filter
+    where every objective array has two columns and no NaN, else the general filter of
+    :func:`harness.dominance.nondominated_mask` (more objectives go to moocore; NaN is ordered there)."""
+    return all(F.shape[1] == 2 and not np.isnan(F).any() for F in objectives)
+
+
 def archive_mask(X: np.ndarray, F: np.ndarray) -> np.ndarray:
     """Members of an archive candidate set: weakly non-dominated in ``F`` (ties kept), distinct in ``X``."""
     X, F = _floats(X), _floats(F)
-    mask, ok = kernels().archive_mask(X, F)
-    if ok:
-        return mask
+    if compiled_filter_applies(F):
+        return kernels().two_objective_archive_mask(X, F)
     return kernels().distinct_among(X, nondominated_mask(F, keep_duplicates=True))
 
 
 def constrained_archive_mask(X: np.ndarray, F: np.ndarray, v: np.ndarray) -> np.ndarray:
     """:func:`archive_mask` under the feasibility rule: among feasible rows if any, else among least-violating."""
     X, F, v = _floats(X), _floats(F), _floats(v)
-    mask, ok = kernels().constrained_archive_mask(X, F, v)
-    if ok:
-        return mask
+    if compiled_filter_applies(F):
+        return kernels().two_objective_constrained_archive_mask(X, F, v)
     candidates = kernels().feasibility_candidates(v)
     mask = np.zeros(len(v), dtype=bool)
     mask[candidates[archive_mask(X[candidates], F[candidates])]] = True
@@ -341,7 +346,7 @@ class GridArchive:
     def start(self, X: np.ndarray, F: np.ndarray, G: np.ndarray) -> None:
         X, F, G = _floats(X), _floats(F), _floats(G)
         self._sizes = (X.shape[1], F.shape[1], G.shape[1])
-        data, _, _ = self._merged(np.empty((0, X.shape[1] + 2 * F.shape[1] + G.shape[1])), X, F, G, np.zeros((0, 0)))
+        data, _ = self._merged(np.empty((0, X.shape[1] + 2 * F.shape[1] + G.shape[1])), X, F, G, np.zeros((0, 0)))
         compared = self._compared(data)
         self.edges = self.kernels.grid_edges(compared, self.steps, self.alpha)
         self._set(data, self.kernels.cell_labels(compared, self.edges))
@@ -352,17 +357,19 @@ class GridArchive:
 
     def _merged(self, data, X, F, G, edges):
         """Archive + newcomers filtered, and their cells on ``edges`` (none if it is empty)."""
-        k, v = self.kernels, violation(G)
-        merged, cells, ok = k.grid_archive_merge(data, X, F, G, v, self.penalty, edges, NO_MASK)
-        if not ok:  # more than two objectives, or NaN: the filter of harness.dominance decides
-            mask = archive_mask(merged[:, : self._sizes[0]], self._compared(merged))
-            merged, cells, _ = k.grid_archive_merge(data, X, F, G, v, self.penalty, edges, mask)
-        return merged, cells, ok
+        v, penalized = violation(G), G.shape[1] > 0
+        d, m, _ = self._sizes
+        if self.kernels.two_objective_route(data[:, d : d + m], F, v, self.penalty, penalized):
+            mask = NO_MASK
+        else:
+            compared = F + self.penalty * v[:, None] if penalized else F  # as the kernel forms them
+            mask = archive_mask(np.concatenate([data[:, :d], X]), np.concatenate([self._compared(data), compared]))
+        return self.kernels.grid_archive_merge(data, X, F, G, v, self.penalty, edges, mask)
 
     def update(self, X: np.ndarray, F: np.ndarray, G: np.ndarray, rng: np.random.Generator) -> None:
         k = self.kernels
         X, F, G = _floats(X), _floats(F), _floats(G)
-        data, cells, _ = self._merged(self._data, X, F, G, self.edges)
+        data, cells = self._merged(self._data, X, F, G, self.edges)
         if len(data) > self.capacity:
             threshold = rng.standard_exponential(len(data))
             times = self.deletion_times.up_to(len(data))

@@ -1,4 +1,4 @@
-"""Compiled (numba) kernels of the archive machinery and of the archive optimizers' moves.
+"""Compiled (numba) kernels of the archive machinery the three archive optimizers share.
 
 :mod:`optimizers.archive` and the optimizers import this module on first use (it imports numba, about half a
 second), so importing an optimizer stays cheap. Every kernel is compiled once and cached on disk
@@ -16,7 +16,10 @@ Layouts: a *record* is one row of ``[X | Fc | F | G]`` (decision vector, the obj
 the problem's objectives and constraints), or ``[X | F | G | v]`` for MOPSO's repository (``v`` the total
 violation); the kernels take the column counts. ``given`` is an archive mask the caller computed (for more
 than two objectives, or NaN objectives, where :func:`harness.dominance.nondominated_mask` goes to moocore),
-or an empty array: the kernel then filters itself and returns ``ok = False`` if it cannot.
+or an empty array: the kernel then filters with the compiled two-objective filter, a route the caller chose
+before the call (:func:`optimizers.archive.compiled_filter_applies`). Each optimizer's moves are compiled beside
+it (:mod:`optimizers.ncmogwo_kernels`, :mod:`optimizers.mopso_kernels`, :mod:`optimizers.moaoa_kernels`) and
+build on the shared pieces here (leaders, clipping, dominance, grids).
 """
 
 from __future__ import annotations
@@ -84,11 +87,26 @@ def distinct_among(X, nondominated):
 
 
 @njit(cache=True)
-def archive_mask(X, F):
-    """Weakly non-dominated rows of ``F (n, 2)`` (ties kept), distinct in ``X``; ``ok`` False on NaN."""
-    if F.shape[1] != 2 or has_nan(F):
-        return np.zeros(F.shape[0], dtype=np.bool_), False
-    return distinct_among(X, two_objective_mask(F, True)), True
+def two_objective_archive_mask(X, F):
+    """Weakly non-dominated rows of ``F (n, 2)`` (ties kept), distinct in ``X``. The caller has chosen this
+    route (:func:`optimizers.archive.compiled_filter_applies`): two objectives, no NaN."""
+    return distinct_among(X, two_objective_mask(F, True))
+
+
+@njit(cache=True)
+def two_objective_route(old, F, v, penalty, penalized):
+    """Whether the compiled two-objective filter applies to an archive merge, decided before it: the members'
+    compared objectives ``old`` and the newcomers' (``F + penalty * v`` where ``penalized``, else ``F``) have two
+    columns and no NaN (:func:`optimizers.archive.compiled_filter_applies` in one compiled pass)."""
+    if F.shape[1] != 2 or old.shape[1] != 2 or has_nan(old):
+        return False
+    for i in range(F.shape[0]):
+        rho = penalty * v[i]
+        for j in range(2):
+            value = F[i, j] + rho if penalized else F[i, j]
+            if value != value:
+                return False
+    return True
 
 
 @njit(cache=True)
@@ -107,18 +125,18 @@ def feasibility_candidates(v):
 
 
 @njit(cache=True)
-def constrained_archive_mask(X, F, v):
-    """:func:`archive_mask` among :func:`feasibility_candidates`; ``ok`` False on NaN or not two objectives."""
+def two_objective_constrained_archive_mask(X, F, v):
+    """:func:`two_objective_archive_mask` among :func:`feasibility_candidates` (the same route's condition)."""
     n = v.size
     candidates = feasibility_candidates(v)
     if candidates.size == n:
-        return archive_mask(X, F)
+        return two_objective_archive_mask(X, F)
     mask = np.zeros(n, dtype=np.bool_)
-    sub, ok = archive_mask(X[candidates], F[candidates])
+    sub = two_objective_archive_mask(X[candidates], F[candidates])
     for p in range(candidates.size):
         if sub[p]:
             mask[candidates[p]] = True
-    return mask, ok
+    return mask
 
 
 # ---------------------------------------------------------------------------------------------- dominance
@@ -135,7 +153,7 @@ def _dominates_row(A, i, B, j) -> bool:
 
 
 @njit(cache=True, inline="always")
-def _constrained_dominates_row(Fa, va, i, Fb, vb, j) -> bool:
+def constrained_dominates_row(Fa, va, i, Fb, vb, j) -> bool:
     feasible_a, feasible_b = va[i] <= 0, vb[j] <= 0
     if feasible_a and feasible_b:
         return _dominates_row(Fa, i, Fb, j)
@@ -156,7 +174,7 @@ def dominates(Fa, Fb):
 def constrained_dominates(Fa, va, Fb, vb):
     out = np.empty(Fa.shape[0], dtype=np.bool_)
     for i in range(Fa.shape[0]):
-        out[i] = _constrained_dominates_row(Fa, va, i, Fb, vb, i)
+        out[i] = constrained_dominates_row(Fa, va, i, Fb, vb, i)
     return out
 
 
@@ -456,8 +474,8 @@ def deletion_mask(cells, n_delete, log_time_per_unit, threshold):
 def grid_archive_merge(data, X, F, G, v, penalty, edges, given):
     """MOGWO's update before trimming: archive + newcomers (their compared objectives ``F + penalty * v``,
     ``v`` the total violation, or ``F`` itself without constraints), the archive mask (``given``, or
-    computed), the kept records and their cells on the current grid; ``ok`` False if the mask could not be
-    computed."""
+    the compiled two-objective filter's where the caller chose that route), the kept records and their cells
+    on the current grid."""
     d, m, q = X.shape[1], F.shape[1], G.shape[1]
     n_old, n_new = data.shape[0], X.shape[0]
     records = np.empty((n_old + n_new, d + 2 * m + q))
@@ -470,15 +488,13 @@ def grid_archive_merge(data, X, F, G, v, penalty, edges, given):
     records[n_old:, d + m : d + 2 * m] = F
     records[n_old:, d + 2 * m :] = G
     if given.size == records.shape[0]:
-        mask, ok = given, True
+        mask = given
     else:
-        mask, ok = archive_mask(records[:, :d], np.ascontiguousarray(records[:, d : d + m]))
-        if not ok:
-            return records, np.zeros(0, dtype=np.int64), False
+        mask = two_objective_archive_mask(records[:, :d], np.ascontiguousarray(records[:, d : d + m]))
     kept = records[mask]
     if edges.shape[0] == 0:  # no grid yet (the archive's start builds it on the kept members)
-        return kept, np.zeros(0, dtype=np.int64), True
-    return kept, cell_labels(kept[:, d : d + m], edges), True
+        return kept, np.zeros(0, dtype=np.int64)
+    return kept, cell_labels(kept[:, d : d + m], edges)
 
 
 @njit(cache=True)
@@ -496,136 +512,9 @@ def trim(records, cells, n_delete, log_time_per_unit, threshold, steps, alpha, f
 
 # ---------------------------------------------------------------------------------------------- moves
 @njit(cache=True, inline="always")
-def _clip(value, low, high):
-    """``numpy.clip`` of one value (NaN stays NaN)."""
+def clip_value(value, low, high):
+    """``numpy.clip`` of one value (NaN stays NaN): the moves of the three optimizers clip with it."""
     if value != value:
         return value
     value = value if value > low else low
     return value if value < high else high
-
-
-@njit(cache=True)
-def gwo_positions(leader_X, cells, log_weight, X, r, a, xl, xu):
-    """NCMOGWOA's move: three leaders per wolf and the mean of ``L_k - A_k |C_k L_k - X|``, clipped.
-
-    ``r`` holds, in the order NCMOGWOA draws them: the leader uniforms ``(3, 2, n)``, ``C / 2`` as
-    ``(n, 3, d)``, the first leader's ``A`` uniforms ``(n, d)`` and the other two leaders' ``(n, 2)``.
-    """
-    n, d = X.shape
-    u = r[: 6 * n].reshape((3, 2, n))
-    leaders = select_leaders(cells, n, 3, log_weight, u)
-    offset = 6 * n
-    rc = r[offset : offset + 3 * n * d].reshape((n, 3, d))
-    offset += 3 * n * d
-    ra1 = r[offset : offset + n * d].reshape((n, d))
-    offset += n * d
-    ra2 = r[offset : offset + 2 * n].reshape((n, 2))
-    out = np.empty((n, d))
-    two_a = 2.0 * a
-    for i in range(n):
-        for j in range(d):
-            total = 0.0
-            for k in range(3):
-                leader = leader_X[leaders[i, k], j]
-                A = two_a * (ra1[i, j] if k == 0 else ra2[i, k - 1]) - a
-                term = leader - A * np.abs(2.0 * rc[i, k, j] * leader - X[i, j])
-                total = term if k == 0 else total + term
-            out[i, j] = _clip(total / 3, xl[j], xu[j])
-    return out
-
-
-@njit(cache=True)
-def aoa_positions(leader_X, cells, log_weight, n, r, mop, moa, span, eps, xl, xu):
-    """MOAOA's move of ``n`` solutions, each around one leader; ``r`` holds the leader uniforms ``(1, 2, n)``
-    and then ``r1, r2, r3`` as ``(3, n, d)``."""
-    d = leader_X.shape[1]
-    leaders = select_leaders(cells, n, 1, log_weight, r[: 2 * n].reshape((1, 2, n)))
-    rs = r[2 * n :].reshape((3, n, d))
-    out = np.empty((n, d))
-    for i in range(n):
-        for j in range(d):
-            L = leader_X[leaders[i, 0], j]
-            if rs[0, i, j] < moa:
-                value = L / (mop + eps) * span[j] if rs[1, i, j] > 0.5 else L * mop * span[j]
-            else:
-                value = L - mop * span[j] if rs[2, i, j] > 0.5 else L + mop * span[j]
-            out[i, j] = _clip(value, xl[j], xu[j])
-    return out
-
-
-@njit(cache=True)
-def pso_move(rep_X, cells, log_weight, r, X, V, best_X, w, c1, c2, xl, xu):
-    """MOPSO's new velocities and positions ``(X, V)``, one leader per particle; ``r`` holds the leader
-    uniforms ``(1, 2, n)`` and then ``r1, r2`` as ``(2, n, d)``."""
-    n, d = X.shape
-    leaders = select_leaders(cells, n, 1, log_weight, r[: 2 * n].reshape((1, 2, n)))
-    rs = r[2 * n : 2 * n + 2 * n * d].reshape((2, n, d))
-    X_new, V_new = np.empty((n, d)), np.empty((n, d))
-    for i in range(n):
-        for j in range(d):
-            L = rep_X[leaders[i, 0], j]
-            V_new[i, j] = w * V[i, j] + c1 * rs[0, i, j] * (best_X[i, j] - X[i, j]) + c2 * rs[1, i, j] * (L - X[i, j])
-            X_new[i, j] = _clip(X[i, j] + V_new[i, j], xl[j], xu[j])
-    return X_new, V_new
-
-
-@njit(cache=True)
-def pso_mutants(X, mutated, coordinate, r, pm, width, xl, xu):
-    """The mutants: one coordinate of each mutated particle redrawn within ``pm`` of its range."""
-    mutant = X[mutated].copy()
-    for k in range(mutated.size):
-        j = coordinate[k]
-        centre = X[mutated[k], j]
-        low = max(centre - pm * width[j], xl[j])
-        high = min(centre + pm * width[j], xu[j])
-        mutant[k, j] = low + r[k] * (high - low)
-    return mutant
-
-
-@njit(cache=True)
-def pso_select(X, F, G, v, mutated, mutant, mutant_F, mutant_G, mutant_v, coin, best_X, best_F, best_v):
-    """In place: the mutants that replace their particles (dominating, or neither dominating nor dominated
-    and ``coin < 0.5``), then the personal bests by the same rule; ``coin`` holds the mutants' then the
-    particles' uniforms."""
-    m = mutated.size
-    for k in range(m):
-        i = mutated[k]
-        better = _constrained_dominates_row(mutant_F, mutant_v, k, F, v, i)
-        worse = _constrained_dominates_row(F, v, i, mutant_F, mutant_v, k)
-        if better or (not worse and coin[k] < 0.5):
-            X[i] = mutant[k]
-            F[i] = mutant_F[k]
-            G[i] = mutant_G[k]
-            v[i] = mutant_v[k]
-    for i in range(X.shape[0]):
-        better = _constrained_dominates_row(F, v, i, best_F, best_v, i)
-        worse = _constrained_dominates_row(best_F, best_v, i, F, v, i)
-        if better or (not worse and coin[m + i] < 0.5):
-            best_X[i] = X[i]
-            best_F[i] = F[i]
-            best_v[i] = v[i]
-
-
-@njit(cache=True)
-def repository_merge(rep, X, F, G, v, steps, alpha, given):
-    """MOPSO's repository before trimming: the feasibility-rule archive mask of repository + swarm
-    (``given``, or computed), the kept records ``[X | F | G | v]`` and their cells on a grid rebuilt on them."""
-    d, m, q = X.shape[1], F.shape[1], G.shape[1]
-    n_old, n_new = rep.shape[0], X.shape[0]
-    records = np.empty((n_old + n_new, d + m + q + 1))
-    records[:n_old] = rep
-    records[n_old:, :d] = X
-    records[n_old:, d : d + m] = F
-    records[n_old:, d + m : d + m + q] = G
-    records[n_old:, d + m + q] = v
-    if given.size == records.shape[0]:
-        mask, ok = given, True
-    else:
-        mask, ok = constrained_archive_mask(
-            records[:, :d], np.ascontiguousarray(records[:, d : d + m]), np.ascontiguousarray(records[:, -1])
-        )
-        if not ok:
-            return records, np.zeros(0, dtype=np.int64), False
-    kept = records[mask]
-    Fk = np.ascontiguousarray(kept[:, d : d + m])
-    return kept, cell_labels(Fk, grid_edges(Fk, steps, alpha)), True

@@ -147,7 +147,7 @@ class MOAOA:
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.grid_alpha, self.gamma, self.penalty)
         archive.start(X, F, G)
-        move = archive.kernels.aoa_positions
+        from optimizers.moaoa_kernels import aoa_positions as move  # numba, loaded on the first call
 
         for t in range(1, T + 1):
             n = sizes[t]  # the budget's last batch may be smaller

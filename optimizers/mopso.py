@@ -128,6 +128,8 @@ class MOPSO:
         return (1.0 - (t - 1) / (T - 1)) ** (1.0 / self.mu)
 
     def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+        from optimizers import mopso_kernels as moves  # numba, loaded on the first call
+
         k = kernels()
         sizes = batch_sizes(self.pop_size, self.n_iter, problem.max_evals)
         n, d, T = sizes[0], problem.n_var, len(sizes) - 1
@@ -157,7 +159,7 @@ class MOPSO:
             # the leaders' uniforms (1, 2, n), r1 and r2 (2, n, d), the mutation draws (n), in the loop's order
             r = rng.random(3 * n + 2 * n * d)
             leader_table = leader_weights.up_to(len(cells))
-            X, V = k.pso_move(rep[:, :d], cells, leader_table, r, X, V, best_X, w, self.c1, self.c2, xl, xu)
+            X, V = moves.pso_move(rep[:, :d], cells, leader_table, r, X, V, best_X, w, self.c1, self.c2, xl, xu)
             F, G = _evaluated(problem, X)
             v = violation(G)
 
@@ -170,12 +172,12 @@ class MOPSO:
             coordinate = rng.integers(d, size=mutated.size) if mutated.size else mutated
             # the mutants' new coordinates, their coin flips, then the personal bests' coin flips
             coin = rng.random(2 * mutated.size + n)
-            mutant = k.pso_mutants(X, mutated, coordinate, coin, pm, width, xl, xu)
+            mutant = moves.pso_mutants(X, mutated, coordinate, coin, pm, width, xl, xu)
             if mutated.size:
                 mutant_F, mutant_G = _evaluated(problem, mutant)
             else:
                 mutant_F, mutant_G = np.empty((0, m)), np.empty((0, q))
-            k.pso_select(X, F, G, v, mutated, mutant, mutant_F, mutant_G, violation(mutant_G),
+            moves.pso_select(X, F, G, v, mutated, mutant, mutant_F, mutant_G, violation(mutant_G),
                          coin[mutated.size :], best_X, best_F, best_v)
 
             rep, cells = self._repository(rep, X, F, G, v, steps)
@@ -189,14 +191,16 @@ class MOPSO:
 
     def _repository(self, rep, X, F, G, v, steps):
         """Repository + swarm filtered by the feasibility rule, and the cells on a grid rebuilt on them."""
-        k = kernels()
-        rep, cells, ok = k.repository_merge(rep, X, F, G, v, steps, self.alpha, NO_MASK)
-        if not ok:  # more than two objectives, or NaN: the filter of harness.dominance decides
-            d, m = X.shape[1], F.shape[1]
-            mask = constrained_archive_mask(rep[:, :d], rep[:, d : d + m], rep[:, -1])
-            X, F, G, v = rep[:, :d], rep[:, d : d + m], rep[:, d + m : -1], rep[:, -1]
-            rep, cells, _ = k.repository_merge(rep[:0], X, F, G, v, steps, self.alpha, mask)
-        return rep, cells
+        from optimizers import mopso_kernels
+
+        d, m = X.shape[1], F.shape[1]
+        if kernels().two_objective_route(rep[:, d : d + m], F, v, 0.0, False):
+            mask = NO_MASK
+        else:
+            mask = constrained_archive_mask(
+                np.concatenate([rep[:, :d], X]), np.concatenate([rep[:, d : d + m], F]), np.concatenate([rep[:, -1], v])
+            )
+        return mopso_kernels.repository_merge(rep, X, F, G, v, steps, self.alpha, mask)
 
 
 def _evaluated(problem: MOProblem, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

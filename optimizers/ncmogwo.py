@@ -126,7 +126,8 @@ class NCMOGWO:
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.alpha, self.gamma, self.penalty)
         archive.start(X, F, G)
-        move = archive.kernels.gwo_positions
+        from optimizers.ncmogwo_kernels import gwo_positions as move  # numba, loaded on the first call
+
         for t in range(1, T + 1):
             X, n = X[: sizes[t]], sizes[t]  # the budget's last pack may be smaller
             a = 2.0 - 2.0 * t / T

@@ -215,8 +215,8 @@ def test_a_new_process_loads_the_compiled_kernels_from_the_cache():
         "from tests.test_optimizers import Recording\n"
         "for opt in (NCMOGWO(pop_size=60, n_iter=2, archive_size=10), MOPSO(pop_size=60, n_iter=2, archive_size=10)):\n"
         "    opt.minimize(Recording(), np.random.default_rng(0))\n"
-        "from optimizers import archive_kernels as k\n"
-        "kernels = [k.gwo_positions, k.grid_archive_merge, k.trim, k.pso_move, k.pso_select, k.repository_merge]\n"
+        "from optimizers import archive_kernels as k, ncmogwo_kernels as g, mopso_kernels as p\n"
+        "kernels = [g.gwo_positions, k.grid_archive_merge, k.trim, p.pso_move, p.pso_select, p.repository_merge]\n"
         "print(sum(sum(f.stats.cache_misses.values()) for f in kernels), sum(sum(f.stats.cache_hits.values()) for f in kernels))\n"
     )
     run = lambda: subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
