@@ -30,8 +30,8 @@ import time
 import numpy as np
 
 from harness.config import compose
-from harness.measure import MeasuredOptimizer
-from harness.runner import streams
+from harness.running.measure import MeasuredOptimizer
+from harness.running.runner import streams
 
 
 def _build(overrides: list[str], group: str):

@@ -25,8 +25,8 @@ import numpy as np
 from hydra.utils import instantiate
 
 from harness.config import compose
-from harness.measure import MeasuredOptimizer
-from harness.runner import streams
+from harness.running.measure import MeasuredOptimizer
+from harness.running.runner import streams
 from optimizers.moaoa import SPANS, MOAOA
 from problems.bearing_only.metrics import score_front
 

@@ -4,7 +4,7 @@ published figures: writes ``docs/validation.md``.
 Every run is one ``minimize`` call through the runner's measured wrapper, with the task's budget set on the
 problem (``max_evals``), so every optimizer spends exactly the same evaluations. Problems: ZDT1, ZDT2, ZDT3
 (30 variables) and three-objective DTLZ2 (12 variables), the sizes jMetal and the ZDT/DTLZ papers use.
-Indicators, against the true fronts of :mod:`harness.standard_problems` (1000 points; 990 Das-Dennis points
+Indicators, against the true fronts of :mod:`harness.indicators.standard_problems` (1000 points; 990 Das-Dennis points
 for DTLZ2):
 
 - ``IGD``: the mean distance from each true-front point to the obtained front (pymoo's and moocore's form);
@@ -40,10 +40,10 @@ from pathlib import Path
 import numpy as np
 
 from harness.api import MOProblem
-from harness.dominance import nondominated_mask
-from harness.measure import MeasuredOptimizer
-from harness.metrics import hypervolume, igd_mean, normalise
-from harness.standard_problems import standard_problem, true_front
+from harness.indicators.dominance import nondominated_mask
+from harness.running.measure import MeasuredOptimizer
+from harness.indicators.metrics import hypervolume, igd_mean, normalise
+from harness.indicators.standard_problems import standard_problem, true_front
 from harness.testing import random_search_front
 from optimizers.moaoa import MOAOA
 from optimizers.mopso import MOPSO

@@ -4,7 +4,7 @@ defaults:
   - problem: bearing_only
   - optimizer: ncmogwo
   - override hydra/job_logging: harness
-  - override hydra/sweeper: harness   # harness/sweeper.py: each job composed and checked once
+  - override hydra/sweeper: harness   # harness/running/sweeper.py: each job composed and checked once
   - override hydra/launcher: harness  # the jobs in this process, in turn (hydra/launcher=parallel: joblib)
   - _self_
 
@@ -31,7 +31,7 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: ${harness_exclude_keys:}   # the run-only keys of harness.schema
+        exclude_keys: ${harness_exclude_keys:}   # the run-only keys of harness.config.schema
   callbacks:
     sweep_summary:
-      _target_: harness.multirun.SweepSummary
+      _target_: harness.running.multirun.SweepSummary

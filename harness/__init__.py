@@ -1,12 +1,12 @@
 """harness: a plugin-based benchmark harness for multi-objective optimizers.
 
 The plugin contract lives in :mod:`harness.api` and is re-exported here; :func:`run` and :func:`sweep` are the
-Python entry points beside the command line (:mod:`harness.python_api`). Importing the package also
+Python entry points beside the command line (:mod:`harness.running.python_api`). Importing the package also
 registers the configuration schema, so Hydra's compose API works after ``import harness``
 (:func:`harness.config.compose` is the shortcut).
 """
 
-from harness import schema as _schema  # noqa: F401 - registers the config schema with Hydra's ConfigStore
+from harness.config import schema as _schema  # noqa: F401 - registers the config schema with Hydra's ConfigStore
 from harness.api import (
     ArchiveColumn,
     BenchmarkProblem,
@@ -30,10 +30,10 @@ __all__ = [
 
 
 def __getattr__(name: str):
-    """``harness.run`` and ``harness.sweep`` (:mod:`harness.python_api`), imported when first used, so that
+    """``harness.run`` and ``harness.sweep`` (:mod:`harness.running.python_api`), imported when first used, so that
     ``import harness`` stays as light as the plugin contract."""
     if name in ("run", "sweep"):
-        from harness import python_api
+        from harness.running import python_api
 
         return getattr(python_api, name)
     raise AttributeError(f"module 'harness' has no attribute {name!r}")

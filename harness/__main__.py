@@ -5,8 +5,8 @@ Stock Hydra only accepts ``-m`` before the overrides; users put it anywhere
 Output directories must not depend on a worker's working directory (Ray workers have their own), so
 relative ``hydra.run.dir`` / ``hydra.sweep.dir`` values are made absolute, and ``launch_dir`` (where the
 default ``results/`` lives) is set to the directory the command was typed in. Before Hydra makes any folder,
-every job of the command is composed and checked (:mod:`harness.preflight`), so a config error is one line and
-leaves nothing behind. ``--help`` is the harness's own page (:mod:`harness.help`); Hydra's is ``--hydra-help``.
+every job of the command is composed and checked (:mod:`harness.running.preflight`), so a config error is one line and
+leaves nothing behind. ``--help`` is the harness's own page (:mod:`harness.running.help`); Hydra's is ``--hydra-help``.
 """
 
 from __future__ import annotations
@@ -36,16 +36,16 @@ def normalize_argv(argv: list[str]) -> list[str]:
     if not any(a.startswith("launch_dir=") for a in others) and "--hydra-help" not in others:
         others.append(f"launch_dir={os.getcwd()}")
     if flags and not any(a.startswith("sweep_id=") for a in others):  # this command's jobs, for its counts
-        from harness.ledger import new_sweep_id
+        from harness.running.ledger import new_sweep_id
 
         others.append(f"sweep_id={new_sweep_id()}")
     return program + flags[:1] + others
 
 
 def parse_command(argv: list[str]):
-    """The :class:`harness.preflight.Command` of a normalized command line, or ``None`` when it asks Hydra for
+    """The :class:`harness.running.preflight.Command` of a normalized command line, or ``None`` when it asks Hydra for
     something other than running jobs (``--cfg``, ``--info``, ``--hydra-help``, shell completion ...)."""
-    from harness.preflight import Command
+    from harness.running.preflight import Command
 
     command, rest = Command(overrides=[]), argv[1:]
     i = 0
@@ -78,7 +78,7 @@ def preflight(argv: list[str]) -> str | None:
     from hydra.errors import HydraException
 
     from harness.checks import ConfigError
-    from harness.preflight import CommandError, check_command, one_line
+    from harness.running.preflight import CommandError, check_command, one_line
 
     try:
         check_command(command)
@@ -91,7 +91,7 @@ def preflight(argv: list[str]) -> str | None:
 
 def main() -> None:
     if any(arg in HELP_FLAGS for arg in sys.argv[1:]):
-        from harness.help import help_text
+        from harness.running.help import help_text
 
         print(help_text(), end="")
         return
@@ -100,8 +100,8 @@ def main() -> None:
     if problem:
         print(problem, file=sys.stderr)
         sys.exit(2)
-    from harness import app
-    from harness.multirun import SweepRun
+    from harness.running import app
+    from harness.running.multirun import SweepRun
 
     with SweepRun() as run:
         try:

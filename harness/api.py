@@ -12,7 +12,7 @@ Third-party plugins are written against these names; keep them stable.
   checking happen in one place for every plugin. A benchmark problem may also *declare* what the framework
   needs to report on it (:class:`MetricInfo`, :class:`Figures`, :class:`Reference`, a study, a benchmark
   step); :func:`declarations` collects those into the plain dict every ``record.json`` carries, so that
-  ``harness.report`` and ``harness.plot`` never import a problem.
+  ``harness.report`` and ``harness.report.draw`` never import a problem.
 
 This module imports numpy only: plugins that import the contract pay for nothing else.
 """
@@ -189,7 +189,7 @@ class Figures:
 
     - ``run``: ``f(run_dir: Path, out_dir: Path, record: dict, formats: tuple[str, ...]) -> list[Path]`` for
       one run;
-    - ``sweep``: ``f(arms: list[harness.arms.Arm], out_dir: Path, settings: dict) -> list[Path]`` for a sweep
+    - ``sweep``: ``f(arms: list[harness.results.arms.Arm], out_dir: Path, settings: dict) -> list[Path]`` for a sweep
       (the framework draws the box plots of the metrics itself).
     """
 
@@ -212,7 +212,7 @@ class Reference:
 @dataclass(frozen=True)
 class ErrorCurve:
     """A trace column that is an estimation error over time, for the Monte Carlo statistics of a sweep
-    (:mod:`harness.montecarlo`): the RMSE(t) curve over an arm's runs, its summaries, and its ratio to a bound.
+    (:mod:`harness.results.montecarlo`): the RMSE(t) curve over an arm's runs, its summaries, and its ratio to a bound.
 
     ``metric`` is the per-run metric that is this column's RMS over time (its ``per_run`` statistic);
     ``bound`` a trace column with a lower bound on the RMSE at each time; ``bound_holds`` whether that bound is a
@@ -231,7 +231,7 @@ ARCHIVE_DTYPES = ("float16", "float32", "float64", "int32", "int64", "bool", "ca
 
 @dataclass(frozen=True)
 class ArchiveColumn:
-    """How the archive (:mod:`harness.archive`) keeps one column of a run's table: its storage type (one of
+    """How the archive (:mod:`harness.results.archive`) keeps one column of a run's table: its storage type (one of
     :data:`ARCHIVE_DTYPES`; a narrower float where that loses nothing the tables show) and ``every``: keep every
     ``every``-th row only (the others are read back as missing), for curves that only figures draw."""
 
@@ -262,9 +262,9 @@ class BenchmarkProblem(Protocol):
     - ``benchmark_steps(optimizer, n_states) -> list[MOProblem]``: representative per-call problems for
       ``python -m harness.bench`` (a closed loop's step problems at states along an episode);
     - ``archive: dict[str, dict[str, ArchiveColumn]]``: per run table (``trace`` or a name of ``RunResult.tables``)
-      the columns :mod:`harness.archive` keeps of every archived run (none: the record alone);
+      the columns :mod:`harness.results.archive` keeps of every archived run (none: the record alone);
     - ``version: str``: the version of the problem's behaviour, changed whenever its dynamics, noise streams or
-      metrics change, so that archived runs (:mod:`harness.archive`) made by another version are refused.
+      metrics change, so that archived runs (:mod:`harness.results.archive`) made by another version are refused.
     """
 
     name: str

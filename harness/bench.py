@@ -10,7 +10,7 @@ spread (the quartiles); CPU seconds (this process's, or the children's for comma
 2. ``steps``: each optimizer and the floor arm per call on the benchmark steps, split into the evaluations and
    the optimizer's own work; the floor is the optimizer's own batches of evaluations (same sizes, same
    states) on random rows, so ``x floor`` is what the optimizer costs per evaluation it makes.
-3. ``episodes``: one job per arm (``harness.runner.run_job`` in this process, as a sweep runs it), split into
+3. ``episodes``: one job per arm (``harness.running.runner.run_job`` in this process, as a sweep runs it), split into
    building, the optimizer, the problem's declared phases, the rest of the run and writing the results.
 4. ``figures``: a single run as a command with and without its run figure.
 5. ``sweeps``: sequential and joblib sweeps of one and of ``--sweep-jobs`` jobs: each job's fixed cost
@@ -40,10 +40,10 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.config import compose, group_options
-from harness.dominance import constrained_nondominated_mask
-from harness.measure import CountingProblem, MeasuredOptimizer
-from harness.records import versions
-from harness.runner import JobSpec, run_job, streams
+from harness.indicators.dominance import constrained_nondominated_mask
+from harness.running.measure import CountingProblem, MeasuredOptimizer
+from harness.results.records import versions
+from harness.running.runner import JobSpec, run_job, streams
 
 PARTS = ("startup", "steps", "episodes", "figures", "sweeps")
 FLOOR = "floor"
@@ -255,7 +255,7 @@ def episode_lines(results: dict, repeats: int) -> list[str]:
     phases = list(dict.fromkeys(k for r in results.values() for k in r if k not in fixed))
     lines = [
         "## Episode jobs", "",
-        f"One job per arm as a sweep runs it (`harness.runner.run_job` in this process: build, run, write trace and "
+        f"One job per arm as a sweep runs it (`harness.running.runner.run_job` in this process: build, run, write trace and "
         f"record), {repeats} rounds interleaved after a warm-up; seconds, median [quartiles]. `optimizer` is the "
         "optimizer's calls (its evaluations included), the phases are what the problem times itself, `rest of run` "
         "the problem's other per-step work (step problems, the choice of the control, observability, the trace), "

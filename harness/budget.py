@@ -2,7 +2,7 @@
 
 The budget belongs to the task, never to the optimizer: a problem carries it as ``MOProblem.max_evals``
 (``None``: the optimizer's own settings decide), the runner's counting wrapper
-(:class:`harness.measure.CountingProblem`) refuses any evaluation past it, and an optimizer plugin spends it
+(:class:`harness.running.measure.CountingProblem`) refuses any evaluation past it, and an optimizer plugin spends it
 (every bundled one spends it exactly). :func:`batch_sizes` is the schedule a population-based plugin can
 follow: the initial population, then one batch per iteration, the last one truncated.
 """

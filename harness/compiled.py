@@ -1,6 +1,6 @@
 """The one-time compilation of numba kernels, said in one line.
 
-The kernel modules (``harness.dominance_kernels``, the optimizers' and the problems' ``*_kernels``) compile
+The kernel modules (``harness.indicators.dominance_kernels``, the optimizers' and the problems' ``*_kernels``) compile
 their functions on first call and cache the machine code on disk (``cache=True``), so only the first run after
 an install pays for it, about half a minute in all. A module calls :func:`announce` when imported: if numba has
 no cache index for it yet, one line on standard error says what the wait is, on any output, once per process.

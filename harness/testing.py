@@ -22,7 +22,7 @@ so that the list stays true (a listed check that passes fails the test). Without
 optimizer's own declaration is used: an ``expected_failed_checks`` attribute or property (name -> reason), as
 the bundled NCMOGWOA, MOAOA and the pymoo adapter declare theirs.
 
-The checks (:data:`CHECKS`), on the standard problems of :mod:`harness.standard_problems`. Budgets are the
+The checks (:data:`CHECKS`), on the standard problems of :mod:`harness.indicators.standard_problems`. Budgets are the
 task's, set on the problem (``max_evals``), as every comparison sets them: :data:`BUDGET` evaluations (the
 paper's 100 x (10 + 1)) or five times that where convergence is judged. Thresholds are stated beside them.
 
@@ -42,9 +42,9 @@ paper's 100 x (10 + 1)) or five times that where convergence is judged. Threshol
 - ``spread``: on ZDT1 and ZDT2 (10 variables) at 5 x :data:`BUDGET`, the front (median over three seeds)
   spans at least :data:`MIN_EXTENT` of the true front's extent in every objective: not degenerate.
 - ``negative_bounds``: on ZDT1 seen through a box with every lower bound negative and widths 1, 2 and 4
-  (:func:`harness.standard_problems.negative_box`), the front is valid and its IGD at most
+  (:func:`harness.indicators.standard_problems.negative_box`), the front is valid and its IGD at most
   :data:`QUALITY_RATIO` times that of random search: the optimizer does not assume ``xl = 0`` or a unit box.
-- ``infeasible``: on a problem no point satisfies (:class:`harness.standard_problems.AllInfeasible`), the
+- ``infeasible``: on a problem no point satisfies (:class:`harness.indicators.standard_problems.AllInfeasible`), the
   optimizer returns a valid front holding the least-violating point it evaluated.
 - ``three_objectives``: on three-objective DTLZ2 (12 variables) at 5 x :data:`BUDGET`, the front is valid and
   its GD (mean distance of its members to the true front) at most :data:`QUALITY_RATIO` times that of random
@@ -68,10 +68,10 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.budget import BudgetExceeded
-from harness.dominance import nondominated_mask
-from harness.measure import CountingProblem, PluginError, check_front
-from harness.metrics import gd_mean, igd_mean
-from harness.standard_problems import AllInfeasible, Rebox, negative_box, standard_problem, true_front
+from harness.indicators.dominance import nondominated_mask
+from harness.running.measure import CountingProblem, PluginError, check_front
+from harness.indicators.metrics import gd_mean, igd_mean
+from harness.indicators.standard_problems import AllInfeasible, Rebox, negative_box, standard_problem, true_front
 
 #: the task's budget in the checks: the paper's population 100 x (10 iterations + the initial population)
 BUDGET = 1100

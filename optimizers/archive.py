@@ -44,7 +44,7 @@ Speed: the archives are small (at most a few hundred rows, usually two objective
 here runs ten times per optimizer call, so at this size numpy's per-call dispatch, not arithmetic, would be
 the cost. Each operator is therefore one compiled kernel (:mod:`optimizers.archive_kernels`, numba, loaded
 on first use); the functions here check and convert their inputs and call it. Two objectives are filtered
-inside the kernels by the compiled sort of :func:`harness.dominance.nondominated_mask`; more objectives, or
+inside the kernels by the compiled sort of :func:`harness.indicators.dominance.nondominated_mask`; more objectives, or
 NaN, by that function itself (moocore).
 """
 
@@ -56,7 +56,7 @@ from functools import lru_cache
 import numpy as np
 
 from harness.api import violation
-from harness.dominance import nondominated_mask
+from harness.indicators.dominance import nondominated_mask
 
 #: an empty mask: "filter in the kernel"
 NO_MASK = np.zeros(0, dtype=bool)
@@ -164,7 +164,7 @@ def unique_rows_mask(X: np.ndarray) -> np.ndarray:
 def compiled_filter_applies(*objectives: np.ndarray) -> bool:
     """The route of an archive filter, chosen before its kernel is called: the compiled two-objective filter
     where every objective array has two columns and no NaN, else the general filter of
-    :func:`harness.dominance.nondominated_mask` (more objectives go to moocore; NaN is ordered there)."""
+    :func:`harness.indicators.dominance.nondominated_mask` (more objectives go to moocore; NaN is ordered there)."""
     return all(F.shape[1] == 2 and not np.isnan(F).any() for F in objectives)
 
 

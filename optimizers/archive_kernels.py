@@ -4,7 +4,7 @@
 second), so importing an optimizer stays cheap. Every kernel is compiled once and cached on disk
 (``cache=True``: ``__pycache__`` beside this file, or numba's user cache directory when that is not
 writable); later processes, joblib workers included, load the machine code. Numba keys a kernel's cache by
-its own file only: after editing :mod:`harness.dominance_kernels`, touch this file (or clear
+its own file only: after editing :mod:`harness.indicators.dominance_kernels`, touch this file (or clear
 ``optimizers/__pycache__``) so that the kernels calling it recompile.
 
 The algorithms and their readings are documented in :mod:`optimizers.archive`; the numpy form each kernel
@@ -15,7 +15,7 @@ operation (same order, same rounding), and every random number is drawn by the c
 Layouts: a *record* is one row of ``[X | Fc | F | G]`` (decision vector, the objectives the archive compares,
 the problem's objectives and constraints), or ``[X | F | G | v]`` for MOPSO's repository (``v`` the total
 violation); the kernels take the column counts. ``given`` is an archive mask the caller computed (for more
-than two objectives, or NaN objectives, where :func:`harness.dominance.nondominated_mask` goes to moocore),
+than two objectives, or NaN objectives, where :func:`harness.indicators.dominance.nondominated_mask` goes to moocore),
 or an empty array: the kernel then filters with the compiled two-objective filter, a route the caller chose
 before the call (:func:`optimizers.archive.compiled_filter_applies`). Each optimizer's moves are compiled beside
 it (:mod:`optimizers.ncmogwo_kernels`, :mod:`optimizers.mopso_kernels`, :mod:`optimizers.moaoa_kernels`) and
@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit
 
 from harness.compiled import announce
-from harness.dominance_kernels import (
+from harness.indicators.dominance_kernels import (
     count_at_or_below, has_nan, lexicographic_order, stable_order, two_objective_mask,
 )
 

@@ -38,7 +38,7 @@ import numpy as np
 
 from harness.api import Front, MOProblem
 from harness.checks import ConfigError, require
-from harness.dominance import constrained_nondominated_mask
+from harness.indicators.dominance import constrained_nondominated_mask
 
 
 @dataclass(frozen=True)

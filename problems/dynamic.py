@@ -4,7 +4,7 @@ A run is a sequence of environments. Call ``c = 1, 2, ...`` of the optimizer see
 :func:`time_of_call` gives (the official code's formula on a clock that counts calls), with the task's budget
 ``max_evals``; its front is scored against that environment's true front (:func:`true_front`), and the run
 reports the means over the environments: ``migd`` (IGD, the mean-distance form the competition uses) and
-``mhv`` (hypervolume of the normalised front, reference point 1.1, as :func:`harness.metrics.front_quality`).
+``mhv`` (hypervolume of the normalised front, reference point 1.1, as :func:`harness.indicators.metrics.front_quality`).
 
 The objectives (:func:`objectives`) follow the technical report (S. Jiang, S. Yang, X. Yao, K. C. Tan,
 M. Kaiser, N. Krasnogor, "Benchmark Problems for CEC2018 Competition on Dynamic Multiobjective Optimisation",
@@ -27,7 +27,7 @@ import numpy as np
 
 from harness.api import ArchiveColumn, Figures, MetricInfo, MOProblem, NullProgress, RunResult
 from harness.checks import require
-from harness.dominance import nondominated_mask
+from harness.indicators.dominance import nondominated_mask
 
 #: the problems and their numbers of objectives
 N_OBJ = {f"df{i}": 2 if i <= 9 else 3 for i in range(1, 15)}
@@ -318,7 +318,7 @@ class DynamicProblem:
     def run(self, optimizer, rng: np.random.Generator, progress=NullProgress()) -> RunResult:
         import pandas as pd
 
-        from harness.metrics import front_quality, igd_mean
+        from harness.indicators.metrics import front_quality, igd_mean
 
         times = self.times()
         kept = set(np.linspace(0, len(times) - 1, min(N_KEPT_FRONTS, len(times))).round().astype(int).tolist())
@@ -364,14 +364,14 @@ def _read(run_dir: Path, record: dict, name: str):
     path = Path(run_dir) / f"{name}.csv"
     if path.exists():
         return pd.read_csv(path)
-    from harness.records import run_table
+    from harness.results.records import run_table
 
     return run_table(record, name)
 
 
 def draw_run(run_dir: Path, out_dir: Path, record: dict, formats=("png",)) -> list[Path]:
     """IGD and HV over the environments; the obtained and true fronts of the kept environments."""
-    from harness.figures import colors, new_figure, save, suptitle
+    from harness.report.figures import colors, new_figure, save, suptitle
 
     trace, fronts = _read(run_dir, record, "trace"), _read(run_dir, record, "fronts")
     if trace is None:
@@ -411,8 +411,8 @@ def draw_run(run_dir: Path, out_dir: Path, record: dict, formats=("png",)) -> li
 
 def draw_sweep(arms, out_dir: Path, settings: dict) -> list[Path]:
     """Per arm, IGD and HV over the environments: median over the runs, interquartile band."""
-    from harness.figures import DEFAULT_FORMATS, colors, new_figure, save, suptitle, title
-    from harness.records import run_table
+    from harness.report.figures import DEFAULT_FORMATS, colors, new_figure, save, suptitle, title
+    from harness.results.records import run_table
 
     fig = new_figure(figsize=(10, 3.8), layout="constrained")
     axes = fig.subplots(1, 2)

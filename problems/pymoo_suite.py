@@ -9,7 +9,7 @@ with the config check's did-you-mean message). One ``minimize`` call per run, sc
 :func:`reference_front` gives, which is, in this order:
 
 1. for the validation problems' names (``zdt1-3``, ``dtlz2``, ``bnh``, ``srn``): their true front
-   (:func:`harness.standard_problems.true_front`), so that ``problem=pymoo problem.name=zdt1`` and
+   (:func:`harness.indicators.standard_problems.true_front`), so that ``problem=pymoo problem.name=zdt1`` and
    ``problem=zdt1`` score alike;
 2. for DTLZ5, DTLZ6 and DTLZ7: closed forms (:func:`analytic_front`), since pymoo downloads its
    three-objective fronts of them and its DTLZ7 sample keeps dominated points;
@@ -41,8 +41,8 @@ import textwrap
 import numpy as np
 
 from harness.checks import ConfigError, require
-from harness.standard_problems import PROBLEMS as VALIDATION_PROBLEMS
-from harness.standard_problems import PymooProblem, dense_front, true_front
+from harness.indicators.standard_problems import PROBLEMS as VALIDATION_PROBLEMS
+from harness.indicators.standard_problems import PymooProblem, dense_front, true_front
 from problems.validation import ValidationProblem
 
 #: the modules of pymoo's multi- and many-objective problem classes
@@ -233,7 +233,7 @@ def wfg_sample(problem, n_points: int) -> np.ndarray:
     public ``evaluate``; thinned evenly to about ``n_points``."""
     from pymoo.problems.many.wfg import WFG1
 
-    from harness.dominance import nondominated_mask
+    from harness.indicators.dominance import nondominated_mask
 
     rng = np.random.default_rng(WFG_SEED)
     k, n = problem.k, problem.n_var

@@ -1,5 +1,5 @@
 """The validation benchmark problems (``problem=zdt1``, ``zdt2``, ``zdt3``, ``dtlz2``, ``bnh``, ``srn``): one
-``minimize`` call on a standard test problem (:mod:`harness.standard_problems`), scored against its true front.
+``minimize`` call on a standard test problem (:mod:`harness.indicators.standard_problems`), scored against its true front.
 """
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ import numpy as np
 
 from harness.api import MetricInfo, NullProgress, RunResult
 from harness.checks import require
-from harness.metrics import INDICATOR_INFO, front_quality
-from harness.standard_problems import PROBLEMS, standard_problem, true_front
+from harness.indicators.metrics import INDICATOR_INFO, front_quality
+from harness.indicators.standard_problems import PROBLEMS, standard_problem, true_front
 
 
 class ValidationProblem:

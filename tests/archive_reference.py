@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from harness.api import Front, violation
-from harness.dominance import nondominated_mask
+from harness.indicators.dominance import nondominated_mask
 from optimizers.archive import (
     exp_weight,
     grid_steps,
@@ -64,7 +64,7 @@ def unique_rows_mask(X: np.ndarray) -> np.ndarray:
 
 
 def archive_mask(X: np.ndarray, F: np.ndarray) -> np.ndarray:
-    """Weakly non-dominated (more than two objectives: moocore, through :mod:`harness.dominance`), distinct in X."""
+    """Weakly non-dominated (more than two objectives: moocore, through :mod:`harness.indicators.dominance`), distinct in X."""
     mask = two_objective_mask(F, True) if F.shape[1] == 2 else nondominated_mask(F, keep_duplicates=True)
     idx = mask.nonzero()[0]
     mask[idx[~unique_rows_mask(X[idx])]] = False

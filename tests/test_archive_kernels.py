@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from harness.api import MOProblem
-from harness.dominance import nondominated_mask
-from harness.standard_problems import standard_problem
+from harness.indicators.dominance import nondominated_mask
+from harness.indicators.standard_problems import standard_problem
 from optimizers import archive
 from optimizers.moaoa import MOAOA
 from optimizers.mopso import MOPSO
@@ -47,7 +47,7 @@ def test_two_objective_filter_matches_the_numpy_sort_and_moocore():
 
 
 def test_lexicographic_order_is_numpys_lexsort():
-    from harness.dominance_kernels import lexicographic_order
+    from harness.indicators.dominance_kernels import lexicographic_order
 
     rng = np.random.default_rng(1)
     for _ in range(200):
@@ -191,7 +191,7 @@ def test_same_seed_gives_the_reference_front_bit_for_bit(name, problem):
 
 def test_bearing_only_steps_give_the_reference_fronts():
     from problems.bearing_only.episode import BearingOnlyProblem
-    from harness.measure import MeasuredOptimizer
+    from harness.running.measure import MeasuredOptimizer
 
     problem = BearingOnlyProblem(duration=5.0, budget=None)  # the reference loops know no budget
     steps = problem.benchmark_steps(MeasuredOptimizer(NCMOGWO(), np.random.default_rng(0)), np.random.default_rng(1), 4)
@@ -203,7 +203,7 @@ def test_bearing_only_steps_give_the_reference_fronts():
 
 # ---------------------------------------------------------------------------------------------- loading
 def test_importing_the_optimizers_and_the_framework_does_not_load_numba():
-    code = ("import sys, harness, harness.app, harness.dominance, optimizers.ncmogwo, optimizers.mopso, optimizers.moaoa\n"
+    code = ("import sys, harness, harness.running.app, harness.indicators.dominance, optimizers.ncmogwo, optimizers.mopso, optimizers.moaoa\n"
             "print('numba' in sys.modules)")
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip() == "False"
 

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import pytest
 
-from harness import archive as store
+from harness import archive as command
+from harness.results import archive as store
 from tests.bearing_only.test_step_kernels import numpy_is_libm
 from tests.conftest import REPO
 
@@ -21,7 +22,7 @@ RTOL = 0.05
 
 def _check(part: str, **which) -> None:
     expected = {"identical"} if numpy_is_libm() else {"identical", "close"}
-    results = list(store.verify(ARCHIVE / part, rtol=RTOL, **which))
+    results = list(command.verify(ARCHIVE / part, rtol=RTOL, **which))
     assert results, f"{part}: no archived run of {which}"
     bad = [f"{arm} seed {seed}: {verdict} ({detail})" for arm, seed, verdict, detail in results if verdict not in expected]
     assert not bad, "; ".join(bad)

@@ -17,9 +17,9 @@ def test_bench_prints_every_part_for_each_arm(capsys):
 def test_the_floor_arm_keeps_the_non_dominated_set_of_its_batch():
     import numpy as np
 
-    from harness.dominance import nondominated_mask
-    from harness.measure import CountingProblem
-    from harness.standard_problems import standard_problem
+    from harness.indicators.dominance import nondominated_mask
+    from harness.running.measure import CountingProblem
+    from harness.indicators.standard_problems import standard_problem
 
     problem = CountingProblem(standard_problem("zdt1", n_var=3))
     front = bench.RandomBatch(budget=200).minimize(problem, np.random.default_rng(0))

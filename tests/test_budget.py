@@ -8,8 +8,8 @@ import pytest
 
 from harness.api import Front, MOProblem
 from harness.budget import batch_sizes
-from harness.measure import CountingProblem, MeasuredOptimizer, PluginError
-from harness.standard_problems import standard_problem
+from harness.running.measure import CountingProblem, MeasuredOptimizer, PluginError
+from harness.indicators.standard_problems import standard_problem
 from optimizers.moaoa import MOAOA
 from optimizers.mopso import MOPSO
 from optimizers.ncmogwo import NCMOGWO

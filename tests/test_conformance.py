@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from harness import Front
-from harness.dominance import constrained_nondominated_mask
+from harness.indicators.dominance import constrained_nondominated_mask
 from harness.testing import CHECK_NAMES, CHECKS, check_optimizer, parametrize_with_checks
 from optimizers.mopso import MOPSO
 from optimizers.nsga2 import NSGA2

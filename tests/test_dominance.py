@@ -6,7 +6,7 @@ import moocore
 import numpy as np
 import pytest
 
-from harness.dominance import constrained_nondominated_mask, nondominated_mask
+from harness.indicators.dominance import constrained_nondominated_mask, nondominated_mask
 
 
 @pytest.mark.parametrize("keep_duplicates", [False, True])

@@ -170,7 +170,7 @@ def test_sweep_end_to_end(cli):
     assert record["metrics"]["migd"] == pytest.approx(trace["igd"].mean())
     assert set(pd.read_csv(run / "fronts.csv")["kind"]) == {"true", "obtained"}
 
-    from harness.plot import plot_run, plot_sweep
+    from harness.report.draw import plot_run, plot_sweep
 
     assert {p.name for p in plot_run(run)} == {"dynamic_run.png"}
     assert "dynamic_sweep.png" in {p.name for p in plot_sweep(cli.cwd / "s")}

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from matplotlib.text import Text
 
-from harness.figures import new_figure, suptitle
+from harness.report.figures import new_figure, suptitle
 
 LONG = ("Trajectories (Fig. 10a, 11a); star: target; circles: R_safe (solid), R_switch (dashed); dot: start\n"
         "sweep table5_6, arms by optimizer, 100 ok runs")

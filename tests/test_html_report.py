@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from harness.records import read_records
+from harness.results.records import read_records
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 needs_chromium = pytest.mark.skipif(

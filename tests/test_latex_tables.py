@@ -15,7 +15,7 @@ import pytest
 
 from harness import report
 from harness.api import declarations
-from harness.records import read_records, write_record
+from harness.results.records import read_records, write_record
 from harness.report.html import summary_html
 from harness.report.latex import BOOKTABS, default_label
 from problems.validation import ValidationProblem

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from harness.metrics import INDICATOR_INFO, front_quality, gd_mean, generational_distance, hypervolume, igd_mean, inverted_generational_distance, igd_plus
+from harness.indicators.metrics import INDICATOR_INFO, front_quality, gd_mean, generational_distance, hypervolume, igd_mean, inverted_generational_distance, igd_plus
 
 REFERENCE = np.array([[0.0, 1.0], [0.5, 0.5], [1.0, 0.0]])
 OBTAINED = np.array([[0.0, 2.0], [1.0, 0.5]])  # distances to the reference: 1.0 and 0.5

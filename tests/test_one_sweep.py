@@ -81,7 +81,7 @@ def test_the_harness_imports_nothing_private_of_hydra_and_patches_nothing():
         "    return {(c.__name__, n): v for c in (ConfigStore, ConfigRepository, ConfigLoaderImpl, Sweeper, Launcher)\n"
         "            for n, v in vars(c).items() if n not in ('_abc_impl', '__slotnames__')}\n"
         "before = seen()\n"
-        "import harness, harness.app, harness.config, harness.preflight, harness.python_api, harness.sweeper\n"
+        "import harness, harness.running.app, harness.config, harness.running.preflight, harness.running.python_api, harness.running.sweeper\n"
         "import hydra_plugins.harness_sweeper\n"
         "from harness.config import compose, group_options\n"
         "compose(['problem=zdt1'], with_hydra=True); group_options('optimizer')\n"

@@ -14,10 +14,10 @@ from omegaconf import OmegaConf
 
 from harness.api import MOProblem
 from harness.checks import ConfigError
-from harness.measure import MeasuredOptimizer
-from harness.runner import build
+from harness.running.measure import MeasuredOptimizer
+from harness.running.runner import build
 from harness.config import compose
-from harness.standard_problems import standard_problem
+from harness.indicators.standard_problems import standard_problem
 from harness.testing import parametrize_with_checks
 from optimizers.moaoa import MOAOA
 from optimizers.mopso import MOPSO

@@ -4,9 +4,9 @@ terminal."""
 import io
 import re
 
-from harness import ledger
+from harness.running import ledger
 from harness.api import NullProgress
-from harness.progress import SweepProgress, TerminalProgress, terminal_progress
+from harness.running.progress import SweepProgress, TerminalProgress, terminal_progress
 
 
 class FakeTerminal(io.StringIO):

@@ -1,4 +1,4 @@
-"""The archive of published runs (harness.archive): add is atomic and idempotent, refuses contradictions and
+"""The archive of published runs (harness.results.archive): add is atomic and idempotent, refuses contradictions and
 stale problems; archived runs read back as their records; a comparison joins the archived arms seed by seed."""
 
 from __future__ import annotations
@@ -10,8 +10,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness import archive as store
-from harness.records import read_records, run_table
+from harness import archive as command
+from harness.results import archive as store
+from harness.results.records import read_records, run_table
 from tests.conftest import run_cli
 
 SHORT = ("problem.duration=2", "problem.front_every=10")
@@ -30,15 +31,15 @@ def sweep(tmp_path_factory):
 @pytest.fixture
 def archived(sweep, tmp_path):
     archive = tmp_path / "archive"
-    assert store.main(["--archive", str(archive), "add", str(sweep / "sweep")]) == 0
+    assert command.main(["--archive", str(archive), "add", str(sweep / "sweep")]) == 0
     return archive
 
 
 def test_add_is_idempotent_and_list_names_the_part(archived, sweep, capsys):
     capsys.readouterr()
-    assert store.main(["--archive", str(archived), "add", str(sweep / "sweep")]) == 0
+    assert command.main(["--archive", str(archived), "add", str(sweep / "sweep")]) == 0
     assert "default/table5: added 0 run(s), 4 already there" in capsys.readouterr().out
-    assert store.main(["--archive", str(archived), "list"]) == 0
+    assert command.main(["--archive", str(archived), "list"]) == 0
     listing = capsys.readouterr().out
     assert "default/table5: problem bearing_only version 1; 4 runs in 1 batch(es)" in listing
     assert "  mopso: 2 (0-1)" in listing and "  ncmogwo: 2 (0-1)" in listing
@@ -80,7 +81,7 @@ def test_a_contradicting_run_is_refused_by_name_and_nothing_is_written(archived,
     _edit(target, lambda r: r["metrics"].update(pos_rmse=r["metrics"]["pos_rmse"] + 1.0))
     before = sorted(p.name for p in (archived / "default" / "table5").iterdir())
     capsys.readouterr()
-    assert store.main(["--archive", str(archived), "add", str(copy)]) == 2
+    assert command.main(["--archive", str(archived), "add", str(copy)]) == 2
     error = capsys.readouterr().err
     assert error.count("\n") == 1 and "mopso seed 1" in error and "pos_rmse" in error, error
     assert sorted(p.name for p in (archived / "default" / "table5").iterdir()) == before
@@ -100,7 +101,7 @@ def test_a_run_of_another_problem_is_refused_from_the_part(archived, sweep, tmp_
         if other != target:
             other.unlink()
     capsys.readouterr()
-    assert store.main(["--archive", str(archived), "add", str(copy)]) == 2
+    assert command.main(["--archive", str(archived), "add", str(copy)]) == 2
     assert named in capsys.readouterr().err
 
 
@@ -149,12 +150,12 @@ def test_a_part_reads_as_a_folder_in_the_report(archived, tmp_path):
 
 def test_verify_reruns_archived_runs_identically(archived, capsys):
     capsys.readouterr()
-    assert store.main(["--archive", str(archived), "verify", "default/table5", "--optimizers", "mopso"]) == 0
+    assert command.main(["--archive", str(archived), "verify", "default/table5", "--optimizers", "mopso"]) == 0
     assert "mopso seed 0: identical" in capsys.readouterr().out
 
 
 def test_the_study_skips_the_seeds_the_archive_holds(archived):
-    from harness.study import Sweep, archived_seeds
+    from harness.running.study import Sweep, archived_seeds
 
     held, note = archived_seeds(Sweep("table5", "default/table5", ("optimizer=mopso",), 3), list(SHORT), archived)
     assert (held, note) == ({0, 1}, None)
@@ -166,7 +167,7 @@ def test_the_study_skips_the_seeds_the_archive_holds(archived):
 
 
 def test_a_chunked_study_advances_every_sweep_in_rounds():
-    from harness.study import Sweep, chunked
+    from harness.running.study import Sweep, chunked
 
     sweeps = [Sweep("table2", "a", (), 5), Sweep("table5", "b", ("optimizer=sqp",), 3, only_seeds=(1, 2))]
     assert [(s.directory, s.seed_override) for s in chunked(sweeps, 2)] == [

@@ -12,9 +12,9 @@ import pytest
 
 from harness.checks import ConfigError
 from harness.config import compose
-from harness.measure import MeasuredOptimizer
-from harness.runner import build
-from harness.standard_problems import standard_problem
+from harness.running.measure import MeasuredOptimizer
+from harness.running.runner import build
+from harness.indicators.standard_problems import standard_problem
 from optimizers.pymoo_adapter import PymooAlgorithm, reference_directions
 
 
@@ -61,7 +61,7 @@ def test_a_config_error_imports_neither_pymoo_nor_scipy():
     code = (
         "import sys\n"
         "from harness.config import compose\n"
-        "from harness.runner import build\n"
+        "from harness.running.runner import build\n"
         "from harness.checks import ConfigError\n"
         "for overrides in (['optimizer=pymoo', 'optimizer.algorithm=nsga4'], ['optimizer=nsga2', 'optimizer.pop_size=1'],\n"
         "                  ['optimizer=sqp', 'optimizer.n_points=1']):\n"

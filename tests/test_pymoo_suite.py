@@ -9,9 +9,9 @@ import pandas as pd
 import pytest
 
 from harness.checks import ConfigError
-from harness.help import PYMOO_PROBLEMS
-from harness.preflight import Command, check_command
-from harness.standard_problems import PROBLEMS, standard_problem, true_front
+from harness.running.help import PYMOO_PROBLEMS
+from harness.running.preflight import Command, check_command
+from harness.indicators.standard_problems import PROBLEMS, standard_problem, true_front
 from problems import pymoo_suite
 from problems.pymoo_suite import PymooSuiteProblem, reference_front
 
@@ -55,7 +55,7 @@ def test_bad_names_and_keywords_fail_the_preflight_naming_the_key(overrides, exp
 
 def test_the_names_are_pymoos_multi_objective_problems_and_help_lists_them():
     names = pymoo_suite.names()
-    assert tuple(names) == PYMOO_PROBLEMS  # harness/help.py's static copy
+    assert tuple(names) == PYMOO_PROBLEMS  # harness/running/help.py's static copy
     assert {"zdt1", "dtlz7", "wfg4", "mw1", "c1dtlz1", "dc1dtlz1", "dascmop1", "tnk", "osy", "bnh", "srn", "kursawe",
             "truss2d", "welded_beam"} <= set(names)
     assert not {"ackley", "g1", "df1", "sphere"} & set(names)  # single-objective and dynamic ones are left out
@@ -91,7 +91,7 @@ def test_fronts_pymoo_lacks_offline_are_closed_forms_grids_or_none(monkeypatch):
     assert source == "analytic" and front.shape[1] == 3
     free = front[:, :2]
     np.testing.assert_allclose(front[:, 2], 6 - np.sum(free * (1 + np.sin(3 * np.pi * free)), axis=1))
-    from harness.dominance import nondominated_mask
+    from harness.indicators.dominance import nondominated_mask
 
     assert nondominated_mask(front).all()
     pymoo_4 = pymoo_suite.build("dtlz5", {"n_obj": 4}).pareto_front(n_points=100)  # pymoo's own curve

@@ -12,7 +12,7 @@ import pytest
 from scipy import stats
 
 from harness.api import declarations
-from harness.records import write_record
+from harness.results.records import write_record
 from harness.report import ranks
 from harness.report.summary import ReportError
 from problems.validation import ValidationProblem

@@ -11,7 +11,7 @@ import pytest
 
 from harness import report
 from harness.api import declarations
-from harness.records import atomic_write_text, config_hash, read_records, write_record
+from harness.results.records import atomic_write_text, config_hash, read_records, write_record
 from problems.validation import ValidationProblem
 
 

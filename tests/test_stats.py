@@ -9,9 +9,10 @@ import pandas as pd
 import pytest
 from scipy import stats as scipy_stats
 
-from harness import report, stats
+from harness import report
+from harness.indicators import stats
 from harness.api import declarations
-from harness.records import read_records, write_record
+from harness.results.records import read_records, write_record
 from harness.report.__main__ import main as report_main
 from harness.report.cells import centre_spread
 from problems.bearing_only.episode import BearingOnlyProblem
@@ -49,7 +50,7 @@ def _rows(summary: pd.DataFrame, metric: str) -> pd.DataFrame:
     return summary[summary["metric"] == metric].set_index("optimizer")
 
 
-# --- harness.stats --------------------------------------------------------------------------------------
+# --- harness.indicators.stats --------------------------------------------------------------------------------------
 
 
 def test_holm_matches_a_hand_computed_case():

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from harness import locks
+from harness.running import locks
 
 FAKES = Path(__file__).resolve().parent / "fake_plugins"
 FAKE = ("--config-dir", str(FAKES / "conf"), "problem=zdt1")

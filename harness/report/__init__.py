@@ -1,6 +1,6 @@
 """Summary tables of runs: statistics per arm and metric, tests against a control arm, CSV and LaTeX.
 
-One job a module: :mod:`harness.arms` groups the records into arms; :mod:`.summary` chooses the metrics and
+One job a module: :mod:`harness.results.arms` groups the records into arms; :mod:`.summary` chooses the metrics and
 describes them; :mod:`.compare` tests every arm against the control; :mod:`.reference` puts reported values
 beside ours; :mod:`.cells` formats numbers; :mod:`.latex` writes ``summary.tex``; :mod:`.__main__` is the
 command line (``python -m harness.report``). This module puts them together:
@@ -12,7 +12,7 @@ command line (``python -m harness.report``). This module puts them together:
 - ``summary.tex``: the same as a booktabs table for a paper's ``\\input`` (:func:`.latex.to_latex`: readable
   headers with units, what every run shares in the caption, a ``\\label``, fitted to an article's width);
 - ``montecarlo.csv``: where the problem declares error curves, their Monte Carlo statistics per arm
-  (:mod:`harness.montecarlo`); the summary's rows of the curves' metrics carry ``mc_time``, ``mc_time_std``
+  (:mod:`harness.results.montecarlo`); the summary's rows of the curves' metrics carry ``mc_time``, ``mc_time_std``
   and ``mc_mean``, which ``--stat mc_time`` or ``--stat mc_mean`` shows in the cells;
 - on the terminal, a compact table of the same cells (:func:`.text.to_text`);
 - with ``--html``, one self-contained page of the tables, figures and claims (:mod:`.html`).
@@ -27,16 +27,16 @@ from pathlib import Path
 
 import pandas as pd
 
-from harness.arms import clashing_keys, config_row, group_records, value_text
-from harness.montecarlo import summaries
-from harness.records import atomic_write_csv, atomic_write_text, records_table
+from harness.results.arms import clashing_keys, config_row, group_records, value_text
+from harness.results.montecarlo import summaries
+from harness.results.records import atomic_write_csv, atomic_write_text, records_table
 from harness.report.cells import CELL_STATISTICS
 from harness.report.compare import COMPARISONS, compare_family, compare_with_control
 from harness.report.latex import default_label, to_latex
 from harness.report.reference import REFERENCE_COLUMNS, load_reference, reference_columns
 from harness.report.summary import STATISTICS, ReportError, choose_metrics, describe, directions, labels, units
 from harness.report.text import to_text
-from harness.stats import NEGLIGIBLE_A12
+from harness.indicators.stats import NEGLIGIBLE_A12
 
 DEFAULT_BY = ("problem", "optimizer")
 #: the Monte Carlo statistics a summary row of an error curve's metric carries

@@ -22,13 +22,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.archive import ArchiveError
-from harness.records import warnings_as_lines
+from harness.results.archive import ArchiveError
+from harness.results.records import warnings_as_lines
 from harness.report import DEFAULT_ALPHA, DEFAULT_BY, build_summary, ranks, to_text, write_tables
 from harness.report.cells import CELL_STATISTICS
 from harness.report.summary import ReportError
-from harness.results import against, load
-from harness.stats import NEGLIGIBLE_A12
+from harness.results.resultset import against, load
+from harness.indicators.stats import NEGLIGIBLE_A12
 
 
 def parser() -> argparse.ArgumentParser:

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from harness.arms import value_text
+from harness.results.arms import value_text
 
 #: ``--stat``: what a table cell shows, as (caption wording, centre column, spread); the spread of the
 #: median is the interquartile range q3 - q1

@@ -2,15 +2,15 @@
 
 Arms are told apart by the last grouping key; the other keys form strata (for example the problem), and an
 arm is only compared with the control of its own stratum, run for run by seed. The tests are in
-:mod:`harness.stats`; docs/report.md explains the choice.
+:mod:`harness.indicators.stats`; docs/report.md explains the choice.
 """
 
 from __future__ import annotations
 
 import pandas as pd
 
-from harness import stats
-from harness.arms import Arm, same_value, value_text
+from harness.indicators import stats
+from harness.results.arms import Arm, same_value, value_text
 from harness.report.summary import ReportError, values
 
 #: per arm and metric, against the control: the number of seed pairs, raw and Holm-adjusted p-values, the

@@ -2,7 +2,7 @@
 
 It holds the summary table (pandas ``Styler.to_html``: the cells and headers of ``summary.tex``, the marks
 against the control, the best arm in bold where the marks say it differs), the notes, the figures the
-records' problem declares and the framework's box plots (drawn by :mod:`harness.plot` and embedded as base64
+records' problem declares and the framework's box plots (drawn by :mod:`harness.report.draw` and embedded as base64
 PNG), the claims where the problem's study declares them (``BenchmarkProblem.claims``), the rankings across problems
 with their critical-difference diagram where ``--ranks`` asks for them (:mod:`.ranks`), and the failed jobs.
 Styles are inline; the page loads nothing else and runs no script.
@@ -18,10 +18,10 @@ from pathlib import Path
 import pandas as pd
 
 from harness.api import DeclarationError, load_declared
-from harness.records import RECORD_NAME, atomic_write_text, declared
+from harness.results.records import RECORD_NAME, atomic_write_text, declared
 from harness.report.latex import bolder, table_cells
 from harness.report.text import legend
-from harness.results import Results
+from harness.results.resultset import Results
 
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 75em; color: #222; }
@@ -52,7 +52,7 @@ def summary_html(summary: pd.DataFrame, stat: str = "mean") -> str:
 
 def _figures(results: Results) -> list[tuple[str, bytes]]:
     """(name, PNG bytes) of the source's figures, drawn afresh into a temporary folder."""
-    from harness import plot
+    from harness.report import draw as plot
 
     records = results.records
     with tempfile.TemporaryDirectory() as scratch:
@@ -121,10 +121,10 @@ def ranks_html(ranking) -> list[str]:
 
 def page(records: list[dict], summary: pd.DataFrame, source: "Results | Path", stat: str = "mean",
          ranking=None) -> str:
-    """The whole page, as text, for the records of ``source`` (a folder or :class:`harness.results.Results`);
+    """The whole page, as text, for the records of ``source`` (a folder or :class:`harness.results.resultset.Results`);
     with ``ranking`` (:func:`harness.report.ranks.build_ranking`) its section after the summary."""
     if not isinstance(source, Results):
-        from harness.plot import sweep_settings
+        from harness.results.records import sweep_settings
 
         source = Results(records, sweep_settings(source), Path(source).name, Path(source))
     results = source
@@ -146,7 +146,7 @@ def page(records: list[dict], summary: pd.DataFrame, source: "Results | Path", s
         parts.append("<h2>Claims</h2>")
         parts += [_claims_html(rows)] if rows else []
         parts += [f'<p class="note">{html.escape(problem)}</p>'] if problem else []
-    from harness.plot import PlotError
+    from harness.report.draw import PlotError
 
     try:
         figures = _figures(results)
@@ -180,7 +180,7 @@ def page(records: list[dict], summary: pd.DataFrame, source: "Results | Path", s
 def write_html(records: list[dict], summary: pd.DataFrame, out_dir: Path, stat: str = "mean",
                source: "Results | Path | None" = None, ranking=None) -> Path:
     """Write ``report.html`` into ``out_dir`` (the figures and claims of ``source``, a folder or
-    :class:`harness.results.Results`, default ``out_dir``; the rankings section with ``ranking``); return its
+    :class:`harness.results.resultset.Results`, default ``out_dir``; the rankings section with ``ranking``); return its
     path."""
     path = Path(out_dir) / "report.html"
     atomic_write_text(path, page(records, summary, source if source is not None else Path(out_dir), stat, ranking))

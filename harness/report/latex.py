@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from harness.arms import value_text
+from harness.results.arms import value_text
 from harness.report.cells import CELL_STATISTICS, constant_value, metric_cells, number, reference_cell
 from harness.report.compare import rule_description, test_description
 from harness.report.reference import has_reference

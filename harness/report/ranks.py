@@ -6,7 +6,7 @@ One metric (default: the first headline metric with a declared direction), one a
 - ``problem`` (default): on each problem, each arm's **mean** over its seeds is one value; the blocks are the
   problems, and the conclusion is about problems like these. A "problem" is the record's problem name plus
   every other config key that tells problems apart (``problem.n_obj``, ``problem.max_evals``, ...), found by
-  :func:`harness.arms.varying_keys`, not named here;
+  :func:`harness.results.arms.varying_keys`, not named here;
 - ``problem-seed``: every (problem, seed) pair is a block, the arms paired by seed (seed ``s`` gives every arm
   the same noise): more blocks, but the conclusion is about these problems and their seeds.
 
@@ -17,8 +17,8 @@ In each block the arms are ranked, 1 the best, by the metric's direction (ties s
 - the Friedman test that all arms have the same average rank: the chi-square statistic with the tie
   correction (the statistic :func:`scipy.stats.friedmanchisquare` computes; Demsar's example gives 9.28
   without the correction) and its Iman-Davenport F form, which Demsar (2006) recommends as less conservative;
-- every pair of arms by the Wilcoxon signed-rank test on the blocks (:func:`harness.stats.signed_rank`, exact
-  up to 50 blocks, ties included), Holm-corrected over the k(k-1)/2 pairs (:func:`harness.stats.holm`), as
+- every pair of arms by the Wilcoxon signed-rank test on the blocks (:func:`harness.indicators.stats.signed_rank`, exact
+  up to 50 blocks, ties included), Holm-corrected over the k(k-1)/2 pairs (:func:`harness.indicators.stats.holm`), as
   Benavoli et al. (2016) recommend instead of tests on the average ranks;
 - the *cliques*: maximal runs of arms, neighbours in the order of their average ranks, no two of which differ
   significantly; the bars of the critical-difference (CD) diagram (``ranks_cd.png``, Demsar's style);
@@ -40,10 +40,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.arms import arm_label, config_row, value_text, varying_keys
-from harness.records import atomic_write_csv
+from harness.results.arms import arm_label, config_row, value_text, varying_keys
+from harness.results.records import atomic_write_csv
 from harness.report.summary import ReportError, choose_metrics, directions, labels, units
-from harness.stats import holm, paired_a12, signed_rank
+from harness.indicators.stats import holm, paired_a12, signed_rank
 
 BLOCKS = ("problem", "problem-seed")
 #: a Bayesian probability above this decides a pair (Benavoli et al. 2017)
@@ -289,8 +289,8 @@ def _number(value) -> float:
 
 
 def _arm_order(records: list[dict], arm_keys: list[str]):
-    """Arms in the order :func:`harness.arms.group_records` gives them (numerically, else by name)."""
-    from harness.arms import group_records
+    """Arms in the order :func:`harness.results.arms.group_records` gives them (numerically, else by name)."""
+    from harness.results.arms import group_records
 
     order = [arm.label for arm in group_records(records, arm_keys)]
     return lambda label: order.index(label) if label in order else len(order)
@@ -425,7 +425,7 @@ def cd_figure(ranking: Ranking):
     """The critical-difference diagram (Demsar 2006): an axis of average ranks, 1 (the best) on the left, each
     arm a tick joined to its name (the better half on the left, the rest on the right), a thick bar under each
     clique, and the Nemenyi CD as an interval over the axis where it was computed."""
-    from harness.figures import new_figure, suptitle
+    from harness.report.figures import new_figure, suptitle
 
     k = ranking.k
     average = ranking.average_ranks
@@ -487,7 +487,7 @@ def cd_png(ranking: Ranking) -> bytes:
     """The CD diagram as PNG bytes (for a page)."""
     import io
 
-    from harness.figures import DPI
+    from harness.report.figures import DPI
 
     buffer = io.BytesIO()
     cd_figure(ranking).savefig(buffer, format="png", dpi=DPI["png"])
@@ -496,7 +496,7 @@ def cd_png(ranking: Ranking) -> bytes:
 
 def write_ranks(ranking: Ranking, out_dir: Path) -> list[Path]:
     """Write ``ranks.csv`` (per arm), ``ranks_pairs.csv`` (per pair) and ``ranks_cd.png`` into ``out_dir``."""
-    from harness.figures import save
+    from harness.report.figures import save
 
     out_dir = Path(out_dir)
     written = [out_dir / "ranks.csv", out_dir / "ranks_pairs.csv"]

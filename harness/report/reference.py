@@ -2,7 +2,7 @@
 
 A reference is a long table with the columns ``group, metric, statistic, value`` (any others are kept and may
 be filtered on): ``group`` names an arm by the value of the last grouping key (an optimizer, a mode, a delta:
-compared as :func:`harness.arms.same_value` does), ``metric`` is one of our metric names and ``statistic`` is
+compared as :func:`harness.results.arms.same_value` does), ``metric`` is one of our metric names and ``statistic`` is
 ``mean``, ``std`` or ``median``. It is given either by a name a problem declares (:class:`harness.api.Reference`,
 carried in every record's declarations) or as the path of a CSV file.
 """
@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.arms import same_value
-from harness.records import declared
+from harness.results.arms import same_value
+from harness.results.records import declared
 from harness.report.summary import ReportError
 
 REFERENCE_STATISTICS = ("mean", "std", "median")

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from harness.arms import Arm
-from harness.records import declared, headline_names, timing_names
+from harness.results.arms import Arm
+from harness.results.records import declared, headline_names, timing_names
 
 STATISTICS = ("n", "mean", "std", "median", "q1", "q3", "min", "max")
 
@@ -33,7 +33,7 @@ def metric_names(records: list[dict]) -> list[str]:
 
 def headline_metrics(records: list[dict]) -> list[str]:
     """The metrics the records' problems declare as headline, in declaration order, that some record has (every
-    metric of a problem that declares none of its own: :func:`harness.records.headline_names`)."""
+    metric of a problem that declares none of its own: :func:`harness.results.records.headline_names`)."""
     return headline_names(declared(records, "metrics"), metric_names(records))
 
 

@@ -1,6 +1,6 @@
 """The harness's Hydra plugins (Hydra finds plugins in the ``hydra_plugins`` namespace package only): the
 sweeper ``hydra/sweeper=harness`` and the launcher ``hydra/launcher=harness``, the defaults of
-``conf/config.yaml``. Their configs are stored by :mod:`harness.schema`; their work is in :mod:`harness.sweeper`.
+``conf/config.yaml``. Their configs are stored by :mod:`harness.config.schema`; their work is in :mod:`harness.running.sweeper`.
 Light on purpose: Hydra imports this module in any Hydra app of the environment when it scans for plugins, so
 it imports nothing of the harness until a sweep runs.
 """
@@ -14,7 +14,7 @@ from hydra.plugins.sweeper import Sweeper
 
 
 class HarnessSweeper(Sweeper):
-    """Hydra's basic sweep whose jobs are composed and checked once before any runs (:mod:`harness.sweeper`)."""
+    """Hydra's basic sweep whose jobs are composed and checked once before any runs (:mod:`harness.running.sweeper`)."""
 
     def __init__(self, max_batch_size: Optional[int] = None, params: Optional[dict] = None) -> None:
         super().__init__()
@@ -31,7 +31,7 @@ class HarnessSweeper(Sweeper):
         )
 
     def sweep(self, arguments: list[str]) -> Any:
-        from harness.sweeper import sweep
+        from harness.running.sweeper import sweep
 
         return sweep(self, arguments)
 
@@ -46,6 +46,6 @@ class HarnessLauncher(Launcher):
         self.config, self.hydra_context, self.task_function = config, hydra_context, task_function
 
     def launch(self, job_overrides, initial_job_idx: int):
-        from harness.sweeper import launch
+        from harness.running.sweeper import launch
 
         return launch(self, job_overrides, initial_job_idx)

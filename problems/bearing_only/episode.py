@@ -85,7 +85,7 @@ REFERENCES = {
 
 
 _HALF, _SINGLE, _DOUBLE = ArchiveColumn("float16"), ArchiveColumn("float32"), ArchiveColumn("float64")
-#: what the archive keeps of a run besides its record (harness.archive; docs/archive.md): the error curves at every
+#: what the archive keeps of a run besides its record (harness.results.archive; docs/archive.md): the error curves at every
 #: step (the Monte Carlo statistics, Figure 12) in half precision, which the tables' three significant digits
 #: never see; the curves only the sweep figures draw every 5th step (0.5 s); the fronts stored at 10 s and 50 s
 #: (Figure 13 and the GD/IGD scale) in single precision; times exactly

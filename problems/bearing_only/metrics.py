@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from harness.api import MetricInfo
-from harness.metrics import INDICATOR_INFO, front_quality, hypervolume, igd_plus, normalise
+from harness.indicators.metrics import INDICATOR_INFO, front_quality, hypervolume, igd_plus, normalise
 
 #: times (s) at which the fronts are always scored and stored (paper Fig. 13)
 FRONT_TIMES = (10.0, 50.0)
@@ -80,7 +80,7 @@ METRIC_INFO: dict[str, MetricInfo] = {
 
 
 def score_front(obtained: np.ndarray, reference: np.ndarray, hv_margin: float = 0.1) -> dict[str, float]:
-    """:func:`harness.metrics.front_quality` plus IGD+ on normalised objectives and hypervolume in raw units.
+    """:func:`harness.indicators.metrics.front_quality` plus IGD+ on normalised objectives and hypervolume in raw units.
 
     The raw hypervolume's reference point is the reference front's nadir pushed out by ``hv_margin`` of its
     span (the same point the normalised ``hv`` uses, in raw units).

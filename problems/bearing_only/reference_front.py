@@ -12,7 +12,7 @@ rad/s, recorded in the run's metrics as ``front_grid_dv`` and ``front_grid_domeg
 Cost (about 5 ms per front for 401 x 401 on one core): the grid is an outer product, so the step problem's
 :meth:`~.step_problem.StepProblem.objectives` is called on broadcast axes and the trigonometry of the turn
 runs on 401 values, not 160 801. The points are then picked in one compiled pass
-(:mod:`.reference_front_kernels`): before the exact non-dominance filter (:mod:`harness.dominance`'s),
+(:mod:`.reference_front_kernels`): before the exact non-dominance filter (:mod:`harness.indicators.dominance`'s),
 feasible points strictly dominated by the front of the every-4th-point subgrid are dropped; those points are
 grid points too, so the result is the same set, only cheaper to find.
 """

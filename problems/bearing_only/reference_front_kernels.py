@@ -1,5 +1,5 @@
 """The compiled (numba) filter behind :meth:`.reference_front.ReferenceFrontGrid.front`, imported on the first
-front (numba costs half a second to import; cached on disk, see :mod:`harness.dominance_kernels`).
+front (numba costs half a second to import; cached on disk, see :mod:`harness.indicators.dominance_kernels`).
 
 The grid's objectives stay numpy's (:meth:`.step_problem.StepProblem.objectives` broadcast over the grid; the
 optimizers' rows go through :mod:`.step_kernels`, bit for bit the same); this kernel only picks the grid points
@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from harness.compiled import announce
-from harness.dominance_kernels import count_at_or_below, two_objective_mask
+from harness.indicators.dominance_kernels import count_at_or_below, two_objective_mask
 
 announce(__file__)
 

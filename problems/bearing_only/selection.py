@@ -1,7 +1,7 @@
 """Choosing the applied control from an optimizer's front (paper sec. 4.4, eq. 47; docs/model.md, "Choosing the
 control").
 
-1. Keep the feasible non-dominated members (:func:`harness.dominance.constrained_nondominated_mask`); if no
+1. Keep the feasible non-dominated members (:func:`harness.indicators.dominance.constrained_nondominated_mask`); if no
    member is feasible, fall back to the least-violating one and flag the step infeasible.
 2. ``two_stage`` (default): if the planner's range ``R_hat > R_switch`` take the member with the smallest f1
    (ties broken by f2), otherwise TCM. ``tcm``: TCM at every step. ``min_f1``: smallest f1 at every step.
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from harness.dominance import constrained_nondominated_mask
+from harness.indicators.dominance import constrained_nondominated_mask
 
 SELECTIONS = ("two_stage", "tcm", "min_f1")
 

@@ -1,6 +1,6 @@
 """The compiled (numba) form of :meth:`.step_problem.StepProblem.evaluate`: ``F`` and ``G`` of a batch of rows in
 one pass, imported at the first evaluation (numba costs half a second to import; cached on disk, see
-:mod:`harness.dominance_kernels`).
+:mod:`harness.indicators.dominance_kernels`).
 
 Why: an optimizer that evaluates a point or a finite-difference stencil at a time (SQP: about 650 calls of
 1 to 4 rows a step) pays numpy's fixed cost per ufunc call about thirty times per call, more than the

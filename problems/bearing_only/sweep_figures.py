@@ -1,6 +1,6 @@
 """Figures of a bearing-only sweep: the runs of each arm (a config value, e.g. an optimizer or theta0) over seeds.
 
-Drawn by ``python -m harness.plot SWEEP_DIR`` (:func:`harness.plot.plot_sweep` decides the arms) from each
+Drawn by ``python -m harness.plot SWEEP_DIR`` (:func:`harness.report.draw.plot_sweep` decides the arms) from each
 run's ``trace.csv`` and ``fronts.csv``; every figure is a PNG and a PDF:
 
 - ``sweep_errors``: localization error and bias error against time (paper Fig. 12);
@@ -9,7 +9,7 @@ run's ``trace.csv`` and ``fronts.csv``; every figure is a PNG and a PDF:
 - ``sweep_range_cond``: range and cond(O) against time (Fig. 10b, 10d);
 - ``sweep_fronts``: obtained and reference fronts at t = 10 s and 50 s over the runs (Fig. 13).
 
-The framework adds ``sweep_boxplots`` (per-run metrics per arm, :func:`harness.figures.draw_boxplots`).
+The framework adds ``sweep_boxplots`` (per-run metrics per arm, :func:`harness.report.figures.draw_boxplots`).
 
 Time series show the mean over an arm's runs (line) and the 25-75 % quantile band. A run without a trace or
 fronts table (a failed run, an episode shorter than 10 s) is left out of that figure only; a figure with no data
@@ -25,9 +25,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.arms import Arm
-from harness.records import run_table
-from harness.figures import DEFAULT_FORMATS, colors as default_colors, new_figure, save, suptitle, title as sweep_title
+from harness.results.arms import Arm
+from harness.results.records import run_table
+from harness.report.figures import DEFAULT_FORMATS, colors as default_colors, new_figure, save, suptitle, title as sweep_title
 
 from .figures import scene
 

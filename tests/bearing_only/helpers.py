@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from harness.api import Front
-from harness.dominance import constrained_nondominated_mask
-from harness.measure import MeasuredOptimizer
+from harness.indicators.dominance import constrained_nondominated_mask
+from harness.running.measure import MeasuredOptimizer
 from problems.bearing_only.episode import BearingOnlyProblem
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from harness.dominance import nondominated_mask
+from harness.indicators.dominance import nondominated_mask
 from problems.bearing_only.cbf import cbf_margin
 from problems.bearing_only.geometry import bearing, distance, separation_angle
 from problems.bearing_only.kinematics import exact_step

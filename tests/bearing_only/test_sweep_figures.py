@@ -10,9 +10,12 @@ import matplotlib.image
 import numpy as np
 import pytest
 
-from harness import figures, plot
+from harness import plot
+from harness.report import draw
+from harness.report import figures
 from harness.api import declarations
-from harness.records import atomic_write_csv, read_records, write_record
+from harness.results.records import sweep_settings
+from harness.results.records import atomic_write_csv, read_records, write_record
 from problems.bearing_only import sweep_figures
 from problems.bearing_only.episode import BearingOnlyProblem
 from problems.validation import ValidationProblem
@@ -69,7 +72,7 @@ def _assert_drawn(png):
 
 
 def test_sweep_writes_every_figure_as_png_and_pdf(sweep, tmp_path):
-    paths = plot.plot_sweep(sweep, tmp_path, formats=("png", "pdf"))
+    paths = draw.plot_sweep(sweep, tmp_path, formats=("png", "pdf"))
     assert sorted(p.name for p in paths) == sorted(f"{n}.{e}" for n in SWEEP_FIGURES for e in ("png", "pdf"))
     for path in paths:
         assert path.parent == tmp_path and path.stat().st_size > 10_000
@@ -80,13 +83,13 @@ def test_sweep_writes_every_figure_as_png_and_pdf(sweep, tmp_path):
 
 def test_arms_are_the_varying_keys_without_the_seed_and_dependent_keys(sweep):
     records = read_records(sweep)
-    arms = plot.sweep_arms(records)
+    arms = draw.sweep_arms(records)
     assert arms[0].keys == ("optimizer",)  # not seed, not optimizer.alpha (which only follows the optimizer)
     assert [(arm.label, arm.seeds) for arm in arms] == [("a", [0, 1]), ("b", [0, 1])]
-    arms = plot.sweep_arms(records, by=["seed"])
+    arms = draw.sweep_arms(records, by=["seed"])
     assert arms[0].keys == ("seed",) and [arm.label for arm in arms] == ["seed=0", "seed=1"]
-    with pytest.raises(plot.PlotError, match="no such key"):
-        plot.sweep_arms(records, by=["problem.nope"])
+    with pytest.raises(draw.PlotError, match="no such key"):
+        draw.sweep_arms(records, by=["problem.nope"])
 
 
 def test_arms_prefer_report_by_and_sort_numbers(tmp_path):
@@ -95,9 +98,9 @@ def test_arms_prefer_report_by_and_sort_numbers(tmp_path):
     (tmp_path / "multirun.yaml").write_text(
         "report:\n  by: [problem.mode]\nhydra:\n  overrides:\n    task: ['problem.mode=open,closed']\n"
     )
-    settings = plot.sweep_settings(tmp_path)
+    settings = sweep_settings(tmp_path)
     assert settings["by"] == ["problem.mode"] and settings["order"]["problem.mode"] == ["open", "closed"]
-    arms = plot.sweep_arms(read_records(tmp_path), settings=settings)
+    arms = draw.sweep_arms(read_records(tmp_path), settings=settings)
     assert arms[0].keys == ("problem.mode", "problem.theta0")  # report.by first, then what else varies
     assert [arm.label for arm in arms] == [
         "mode=open, theta0=15", "mode=open, theta0=75", "mode=closed, theta0=15", "mode=closed, theta0=75"]
@@ -116,20 +119,20 @@ def test_missing_traces_fronts_and_columns_are_skipped(tmp_path, episodes):
     (tmp_path / "junk" / "record.json").write_text("{not json")
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # nothing leaks out as a warning either
-        paths = plot.plot_sweep(tmp_path)
+        paths = draw.plot_sweep(tmp_path)
     names = {p.stem for p in paths}
     assert names == set(SWEEP_FIGURES)
     # the separation figure has one arm's data only, but is still drawn; the arms are a and b
     with pytest.warns(UserWarning, match="unreadable record"):
         records = read_records(tmp_path)
-    assert [arm.label for arm in plot.sweep_arms(records)] == ["a", "b"]
+    assert [arm.label for arm in draw.sweep_arms(records)] == ["a", "b"]
 
 
 def test_sweep_without_traces_draws_only_box_plots(tmp_path):
     for i, (problem, optimizer) in enumerate([("zdt1", "a"), ("zdt1", "b"), ("srn", "a"), ("srn", "b")] * 2):
         write_record(tmp_path / f"r{i}", _record(optimizer, i // 4, {"igd": 0.1 * (i + 1), "hv": 0.5, "gd": None},
                                                  problem=problem))
-    paths = plot.plot_sweep(tmp_path, tmp_path / "figs")
+    paths = draw.plot_sweep(tmp_path, tmp_path / "figs")
     assert sorted(p.name for p in paths) == ["sweep_boxplots.png"]
     _assert_drawn(tmp_path / "figs" / "sweep_boxplots.png")
     runs = [{"metrics": {"igd": igd, "gd": None, "pos_rmse": float("nan"), "evals_per_call": 1100.0}} for igd in (1.0, 2.0)]
@@ -173,7 +176,7 @@ def test_time_band_is_mean_and_quartiles_per_time():
 def test_record_json_roundtrip_keeps_arm_labels(tmp_path):
     write_record(tmp_path / "r0", _record("a", 0, {"pos_rmse": 1.0}, delta=0.1))
     write_record(tmp_path / "r1", _record("a", 0, {"pos_rmse": 2.0}, delta=None))
-    arms = plot.sweep_arms(read_records(tmp_path))
+    arms = draw.sweep_arms(read_records(tmp_path))
     assert arms[0].keys == ("problem.delta",) and {arm.label for arm in arms} == {"delta=0.1", "delta=None"}
     assert json.loads((tmp_path / "r1" / "record.json").read_text())["config"]["problem"]["delta"] is None
 
@@ -191,7 +194,7 @@ def drawn(sweep, tmp_path, monkeypatch):
         return original(fig, out_dir, name, formats)
 
     monkeypatch.setattr(sweep_figures, "save", keep)
-    plot.plot_sweep(sweep, tmp_path)
+    draw.plot_sweep(sweep, tmp_path)
     return figures_by_name
 
 

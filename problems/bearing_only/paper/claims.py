@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from harness.arms import same_value
-from harness.stats import NEGLIGIBLE_A12, a12, negligible, signed_rank
+from harness.results.arms import same_value
+from harness.indicators.stats import NEGLIGIBLE_A12, a12, negligible, signed_rank
 
 ALPHA = 0.05
 RULE = (f"significant by the paired signed-rank test at alpha = {ALPHA:g} and not negligible "
@@ -142,7 +142,7 @@ def settle_time(trace: pd.DataFrame | None, threshold: float = SETTLED_M) -> flo
 def with_settle_times(records: list[dict], table: pd.DataFrame) -> pd.DataFrame:
     """``table`` (the ok rows of ``records_table(records)``) with ``settle_s``: each run's :func:`settle_time`,
     from its trace (a run folder's or the archive's)."""
-    from harness.records import run_table
+    from harness.results.records import run_table
 
     by_run = {(r.get("config_hash"), r.get("seed")): r for r in records if r.get("status") == "ok"}
     if not len(table) or "config_hash" not in table:
@@ -165,7 +165,7 @@ def convergence_claim(table: pd.DataFrame) -> Claim:
 
 
 def experiment_claims(name: str, table: pd.DataFrame, records: list[dict] | None = None) -> list[Claim]:
-    """The claims of one experiment, judged on its records table (``harness.records.records_table``, ok rows);
+    """The claims of one experiment, judged on its records table (``harness.results.records.records_table``, ok rows);
     ``records`` (the table's records) give the traces the convergence claim times."""
     if name == "table2":
         holds, evidence = lower_than(table, "problem.mode", "closed", "open", "pos_rmse")
@@ -199,7 +199,7 @@ SAME_SWEEP = {"table5": ("table5", "table6"), "table6": ("table5", "table6")}
 def folder_claims(records: list[dict], results_dir: Path) -> list[dict]:
     """The claims of the experiments whose runs a results folder holds (each record names its preset in its
     overrides, ``+experiment=NAME``), as the rows the framework shows (``BenchmarkProblem.claims``)."""
-    from harness.records import records_table
+    from harness.results.records import records_table
 
     ok = [r for r in records if r.get("status") == "ok"]
     named = dict.fromkeys(

@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from harness.arms import group_records
-from harness.metrics import generational_distance, inverted_generational_distance
-from harness.montecarlo import summaries
-from harness.records import run_table
+from harness.results.arms import group_records
+from harness.indicators.metrics import generational_distance, inverted_generational_distance
+from harness.results.montecarlo import summaries
+from harness.results.records import run_table
 from problems.bearing_only.paper.runs import StudyRuns
 from problems.bearing_only.paper.scores import reported
 
@@ -65,7 +65,7 @@ def gd_scale(records: list[dict]) -> pd.DataFrame:
     - ``pooled``: the non-dominated set of every optimizer's fronts over every run at that time (Figure 13 pools
       50 runs), taken as the "true front".
     """
-    from harness.dominance import nondominated_mask
+    from harness.indicators.dominance import nondominated_mask
 
     fronts = _fronts(records)
     rows = []

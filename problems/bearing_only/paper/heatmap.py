@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.figures import DEFAULT_FORMATS, new_figure, save
+from harness.report.figures import DEFAULT_FORMATS, new_figure, save
 from problems.bearing_only.observability import condition_number
 
 

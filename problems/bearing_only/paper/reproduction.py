@@ -120,7 +120,7 @@ def experiment_section(name: str, runs: StudyRuns, readings: list[str]) -> tuple
 
 
 def _figures(results, target: Path, out: Path) -> list[str]:
-    from harness import plot
+    from harness.report import draw as plot
 
     paths = [p for p in plot.plot_records(results.records, results.settings, target, results.path.name)
              if p.suffix == ".png"]

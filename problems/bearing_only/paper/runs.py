@@ -1,6 +1,6 @@
 """The runs a reproduction report reads: per reading and sweep, the records of the run folder
 ``<out>/<reading>/<sweep>`` and (when allowed) those of the archive part ``<reading>/<sweep>``
-(:mod:`harness.archive`) that the folder does not have; each sweep read once per report."""
+(:mod:`harness.results.archive`) that the folder does not have; each sweep read once per report."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from harness.archive import ArchiveError
-from harness.records import RECORD_NAME, records_table
-from harness.results import ARCHIVE_PREFIX, Results, load
+from harness.results.archive import ArchiveError
+from harness.results.records import RECORD_NAME, records_table
+from harness.results.resultset import ARCHIVE_PREFIX, Results, load
 
 
 @dataclass

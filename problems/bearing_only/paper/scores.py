@@ -2,7 +2,7 @@
 
 Numbers: the mean of ``|ln(ours / paper)|`` over the reported cells (means and standard deviations of
 Tables 2, 3 and 5) that our runs cover, under each reading of the tables' statistic
-(:data:`harness.montecarlo.MC_STATISTICS`: ``per_run``, ``mc_time``); 0 is a perfect match, 0.1 is about 10 %
+(:data:`harness.results.montecarlo.MC_STATISTICS`: ``per_run``, ``mc_time``); 0 is a perfect match, 0.1 is about 10 %
 off on average. Table 6's GD and IGD are on another scale (docs/readings.md), so only the order of its arms is
 compared (Kendall's tau with the paper's order).
 
@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.arms import Arm, group_records, same_value
-from harness.montecarlo import summaries
+from harness.results.arms import Arm, group_records, same_value
+from harness.results.montecarlo import summaries
 
 REPORTED = Path(__file__).with_name("reported-results.csv")
 #: per experiment: the table, the key whose values are the paper's groups, the metrics compared in numbers

@@ -18,8 +18,8 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from harness.records import read_records
-from harness.study import Sweep, finish, recorded_timings, run_sweeps
+from harness.results.records import read_records
+from harness.running.study import Sweep, finish, recorded_timings, run_sweeps
 from problems.bearing_only.paper import REPO
 
 #: the factorial of stage 1: config key -> the readings screened

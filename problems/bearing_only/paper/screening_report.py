@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.arms import group_records, value_text
-from harness.records import read_records
+from harness.results.arms import group_records, value_text
+from harness.results.records import read_records
 from problems.bearing_only.paper import scores
 from problems.bearing_only.readings import PRIORS, consistency
 
@@ -128,7 +128,7 @@ def _stage2_table(rows: list[dict]) -> list[str]:
 
 
 def draw_scores(stage1: list[dict], stage2: list[dict], out_dir: Path) -> list[Path]:
-    from harness.figures import new_figure, save
+    from harness.report.figures import new_figure, save
 
     fig = new_figure(figsize=(12, 4.6), layout="constrained")
     a, b = fig.subplots(1, 2)

@@ -3,7 +3,7 @@
 
 Runs the paper's experiments (the presets in ``conf/experiment/``) under each reading named by ``--reading``
 (``default``: the problem's defaults, the best consistent reading of docs/readings.md; ``literal``:
-``conf/reading/literal.yaml``; both by default) with :func:`harness.study.run_sweeps`, every arm at the same
+``conf/reading/literal.yaml``; both by default) with :func:`harness.running.study.run_sweeps`, every arm at the same
 number of seeds and evaluations per step, then writes each experiment's tables (with the paper's values beside
 ours), its figures, and ``REPRODUCTION.md`` with every claim of the paper judged under every reading
 (:mod:`problems.bearing_only.paper.reproduction`). ``--readings`` runs the screening of the readings instead
@@ -22,7 +22,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from harness.study import Sweep, archived_seeds, chunked, finish, recorded_timings, run_sweeps
+from harness.running.study import Sweep, archived_seeds, chunked, finish, recorded_timings, run_sweeps
 from problems.bearing_only.paper import REPO
 
 #: (sweep, the setting that gives its number of seeds): the slow arms of the optimizer comparison run as

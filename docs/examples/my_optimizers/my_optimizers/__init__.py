@@ -10,7 +10,7 @@ import numpy as np
 from harness import Front, MOProblem
 from harness.budget import batch_sizes
 from harness.checks import require
-from harness.dominance import constrained_nondominated_mask
+from harness.indicators.dominance import constrained_nondominated_mask
 
 
 class MutationSearch:

@@ -56,7 +56,7 @@ class CircleProblem:
 
 def draw_run(run_dir: Path, out_dir: Path, record: dict, formats=("png",)) -> list[Path]:
     """The run figure: its two headline metrics as bars."""
-    from harness.figures import new_figure, save
+    from harness.report.figures import new_figure, save
 
     fig = new_figure(figsize=(4, 3))
     ax = fig.subplots()

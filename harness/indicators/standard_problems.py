@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from harness.api import MOProblem
-from harness.dominance import nondominated_mask
+from harness.indicators.dominance import nondominated_mask
 
 #: name -> (pymoo name, keyword arguments); a true front is known analytically for all but the constrained ones
 PROBLEMS = {

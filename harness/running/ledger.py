@@ -15,7 +15,7 @@ import shutil
 import uuid
 from pathlib import Path
 
-from harness.records import atomic_write_text
+from harness.results.records import atomic_write_text
 
 LEDGER_DIR = ".harness"
 STATUSES = ("ok", "failed", "skipped", "claimed")

@@ -18,11 +18,11 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from harness.api import NullProgress, declarations
-from harness.locks import describe
+from harness.running.locks import describe
 from harness.checks import ConfigError
-from harness.measure import MeasuredOptimizer, PluginError
-from harness.records import atomic_write_csv, config_hash, headline_names, read_record, versions, write_record
-from harness.schema import run_only_keys, validate_node, validate_top
+from harness.running.measure import MeasuredOptimizer, PluginError
+from harness.results.records import atomic_write_csv, config_hash, headline_names, read_record, versions, write_record
+from harness.config.schema import run_only_keys, validate_node, validate_top
 
 
 @dataclass
@@ -104,10 +104,10 @@ def run_once(
     cfg: DictConfig, spec: JobSpec, progress=None, *, resume: bool = True, sweep_id: str = "", optimizer=None,
     problem=None,
 ) -> Outcome:
-    """Claim the job's directory (:mod:`harness.locks`), skip it if ``resume`` and its ``ok`` record of the
+    """Claim the job's directory (:mod:`harness.running.locks`), skip it if ``resume`` and its ``ok`` record of the
     same config is there, else run it (with ``problem`` and ``optimizer`` if given, see :func:`run_job`); the
     claim is given up when the job is done."""
-    from harness import locks
+    from harness.running import locks
 
     try:
         claim = locks.acquire(spec.output_dir, sweep_id)

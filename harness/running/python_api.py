@@ -116,8 +116,8 @@ def object_node(optimizer: Any) -> dict:
 
 
 def _plugin_keys(command, overrides: list[str]) -> dict[str, list[str]]:
-    from harness.preflight import compose_job
-    from harness.schema import plugin_keys
+    from harness.running.preflight import compose_job
+    from harness.config.schema import plugin_keys
 
     cfg = compose_job(command, overrides)
     return {group: plugin_keys(cfg[group]) or list(cfg[group]) for group in PLUGIN_GROUPS}
@@ -125,7 +125,7 @@ def _plugin_keys(command, overrides: list[str]) -> dict[str, list[str]]:
 
 def _overrides(command, base: list[str], values: dict[str, Any], is_object: bool) -> list[str]:
     """``values`` as dotted overrides: bare names are looked up in the optimizer's and the problem's keys."""
-    from harness.preflight import top_level_keys
+    from harness.running.preflight import top_level_keys
 
     dotted = {k: v for k, v in values.items() if "." in k or k in top_level_keys()}
     bare = {k: v for k, v in values.items() if k not in dotted}
@@ -147,8 +147,8 @@ def _overrides(command, base: list[str], values: dict[str, Any], is_object: bool
 
 
 def _prepare(optimizer, problem: str, values: dict, overrides: Iterable[str], config_dirs, launch_dir: Path):
-    """The :class:`harness.preflight.Command`, the fixed overrides, the optimizer's name and object."""
-    from harness.preflight import Command
+    """The :class:`harness.running.preflight.Command`, the fixed overrides, the optimizer's name and object."""
+    from harness.running.preflight import Command
 
     is_object = not isinstance(optimizer, str)
     if is_object and not callable(getattr(optimizer, "minimize", None)):
@@ -166,7 +166,7 @@ def _job_config(command, job: list[str], optimizer_object):
     choices, and the problem and optimizer the check built."""
     from omegaconf import OmegaConf, open_dict
 
-    from harness.preflight import check_config, compose_job
+    from harness.running.preflight import check_config, compose_job
 
     cfg = compose_job(command, job)
     problem, optimizer = check_config(cfg, optimizer_object=optimizer_object)
@@ -179,7 +179,7 @@ def _job_config(command, job: list[str], optimizer_object):
 
 
 def _spec(choices: dict, optimizer_name: str, output_dir: Path, overrides: list[str]):
-    from harness.runner import JobSpec
+    from harness.running.runner import JobSpec
 
     kept = [o for o in overrides if not o.startswith("launch_dir=")]
     return JobSpec(choices.get("problem", "?"), optimizer_name, Path(output_dir), kept)
@@ -201,8 +201,8 @@ def run(
     :class:`~harness.checks.ConfigError` before anything is written; a failing job returns a ``failed`` run
     whose ``error`` says why (as the command line records it).
     """
-    from harness.progress import terminal_progress
-    from harness.runner import run_once
+    from harness.running.progress import terminal_progress
+    from harness.running.runner import run_once
 
     launch = Path.cwd()
     command, fixed, name, obj = _prepare(optimizer, problem, values, overrides, config_dirs, launch)
@@ -219,7 +219,7 @@ def run(
 def _run(output_dir: Path, outcome=None, status: str | None = None) -> Run:
     """The job's :class:`Run` with its record as written (NaN as ``null``, as every reader sees it); ``status``
     (a ledger entry's) for a job that ran in another process."""
-    from harness.records import RECORD_NAME, read_record
+    from harness.results.records import RECORD_NAME, read_record
 
     written = read_record(output_dir / RECORD_NAME) if (output_dir / RECORD_NAME).exists() else None
     if written is not None:
@@ -289,11 +289,11 @@ def sweep(
     checked before the first one runs; a bad one raises :class:`~harness.checks.ConfigError`. An optimizer
     object is stored as an option of the optimizer group named after its class (lower case).
     """
-    from harness import app
+    from harness.running import app
     from harness.config import _searchpath
-    from harness.ledger import new_sweep_id
-    from harness.multirun import SweepRun
-    from harness.preflight import Command, check_command
+    from harness.running.ledger import new_sweep_id
+    from harness.running.multirun import SweepRun
+    from harness.running.preflight import Command, check_command
 
     launch = Path.cwd()
     config_dirs = [str(d) for d in config_dirs]

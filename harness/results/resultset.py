@@ -1,5 +1,5 @@
 """Where records come from: a results folder (a run, a sweep, a whole tree) or a part of the archive of published
-runs (:mod:`harness.archive`), read the same way by the report, the figures and a problem's study.
+runs (:mod:`harness.results.archive`), read the same way by the report, the figures and a problem's study.
 
 ``load(SOURCE)`` takes a folder, ``archive:PART`` or a bare part name (``default/table5``, as
 ``python -m harness.archive list`` prints it) when no folder of that name exists. ``against`` joins a folder's
@@ -12,8 +12,8 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from harness.archive import ArchiveError, arm_label, differences, find_part, read_part, read_part_file
-from harness.records import read_records
+from harness.results.archive import ArchiveError, arm_label, differences, find_part, read_part, read_part_file
+from harness.results.records import read_records
 
 ARCHIVE_PREFIX = "archive:"
 
@@ -21,7 +21,7 @@ ARCHIVE_PREFIX = "archive:"
 @dataclass
 class Results:
     """The records of one source, its report settings (``by``, ``metrics``, ``control``, ``reference``,
-    ``order``: :func:`harness.plot.sweep_settings`), a name for titles, and where the source is."""
+    ``order``: :func:`harness.results.records.sweep_settings`), a name for titles, and where the source is."""
 
     records: list[dict]
     settings: dict
@@ -56,7 +56,7 @@ def load_path(text: str | Path, archive: Path | None = None) -> tuple[Path, bool
 def load(source: str | Path, archive: Path | None = None, quiet: bool = False) -> Results:
     """The records and settings of a folder or an archive part (unreadable records skipped with a warning,
     or silently with ``quiet``)."""
-    from harness.plot import sweep_settings
+    from harness.results.records import sweep_settings
 
     path, part = load_path(source, archive)
     if part:
@@ -72,7 +72,7 @@ def load(source: str | Path, archive: Path | None = None, quiet: bool = False) -
 def archive_hint(records: list[dict], folder: Path, archive: Path | None = None) -> str | None:
     """A line pointing at the ``--against`` comparison, when the archive holds a part of the problem these
     records ran with arms they do not have; ``None`` otherwise."""
-    from harness.archive import part_name
+    from harness.results.archive import part_name
 
     ok = [r for r in records if r.get("status") == "ok"]
     if not ok:

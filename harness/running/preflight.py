@@ -1,5 +1,5 @@
 """Checking a command line's config before anything is written: ``python -m harness`` composes a single run's job,
-or a multirun's fixed overrides (its jobs are checked by the harness's sweeper, :mod:`harness.sweeper`, with
+or a multirun's fixed overrides (its jobs are checked by the harness's sweeper, :mod:`harness.running.sweeper`, with
 the functions here), and checks each value as the job would, so that a misspelled key, a wrong type or an
 impossible value fails with one line naming it and no run or sweep folder is made. Hydra's own errors are
 turned into one line too (``seed: Value 'abc' could not be converted to Integer``, ``Could not find
@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from harness.checks import ConfigError
 from harness.config import compose, is_sweep, job_key, sweep_jobs
-from harness.schema import HarnessConfig, unknown_key_message, validate_node
+from harness.config.schema import HarnessConfig, unknown_key_message, validate_node
 
 #: config groups whose nodes are plugins validated against their constructor (``optimizer.pop_size``)
 PLUGIN_GROUPS = ("problem", "optimizer")
@@ -121,10 +121,10 @@ def compose_job(command, overrides: list[str]):
 
 
 def check_config(cfg, optimizer_object=None):
-    """Every value of one composed job (see :func:`harness.runner.check_job`), unknown top-level keys too;
+    """Every value of one composed job (see :func:`harness.running.runner.check_job`), unknown top-level keys too;
     returns the problem and the optimizer it built (``optimizer_object``, a Python caller's optimizer, in
     place of the config's)."""
-    from harness.runner import build, check_job
+    from harness.running.runner import build, check_job
 
     unknown = [key for key in cfg if key not in top_level_keys() and key != "hydra"]
     if unknown:
@@ -136,7 +136,7 @@ def check_config(cfg, optimizer_object=None):
             raise ConfigError(f"{group}.{extra[0]}", message)
     choices = cfg.hydra.runtime.choices
     if optimizer_object is not None:
-        from harness.schema import validate_top
+        from harness.config.schema import validate_top
 
         validate_top(cfg)
         return build(cfg.problem, "problem", choices.get("problem")), optimizer_object
@@ -196,7 +196,7 @@ def check_job_list(jobs: list[list[str]], overrides: list[str]) -> None:
 def check_command(command: Command) -> int:
     """Check ``command`` before Hydra runs it; return the number of its jobs (1 for a single run, ``0`` for a
     multirun, whose sweeper checks them: the harness's own checks every job before it makes a folder, see
-    :mod:`harness.sweeper`). A multirun's fixed overrides are composed here, so that Hydra's errors are one
+    :mod:`harness.running.sweeper`). A multirun's fixed overrides are composed here, so that Hydra's errors are one
     line; with another sweeper than the harness's, the jobs it will make from the basic sweeper's grammar are
     checked here (one per :func:`harness.config.job_key`), and any other sweeper's base config. Raises
     :class:`ConfigError` or :class:`CommandError`. A multirun on a Ray cluster is connected to it here

@@ -1,10 +1,10 @@
 """The Hydra application behind ``python -m harness`` and :func:`harness.sweep`.
 
-The task function runs one job (see :mod:`harness.runner`) in Hydra's output directory: it claims the job
-(:mod:`harness.locks`), skips it when its ``ok`` record is there, runs it (with the problem and optimizer the
+The task function runs one job (see :mod:`harness.running.runner`) in Hydra's output directory: it claims the job
+(:mod:`harness.running.locks`), skips it when its ``ok`` record is there, runs it (with the problem and optimizer the
 sweeper's check built, when it did), writes the job's line into its log (``app.log``) and, in a sweep, into
-the sweep's ledger (:mod:`harness.ledger`), which the launching process shows as progress and counts when the
-sweep ends (:class:`harness.multirun.SweepRun`). Failures are recorded, never raised, so the other jobs of a
+the sweep's ledger (:mod:`harness.running.ledger`), which the launching process shows as progress and counts when the
+sweep ends (:class:`harness.running.multirun.SweepRun`). Failures are recorded, never raised, so the other jobs of a
 sweep still run; the driver (``__main__``, :func:`harness.sweep`) turns them into the exit code.
 """
 
@@ -20,12 +20,12 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from harness import ledger
-from harness.locks import describe
+from harness.running import ledger
+from harness.running.locks import describe
 from harness.config import CONFIG_DIR
-from harness.multirun import SweepRun
-from harness.progress import terminal_progress
-from harness.runner import JobSpec, Outcome, job_line, run_once
+from harness.running.multirun import SweepRun
+from harness.running.progress import terminal_progress
+from harness.running.runner import JobSpec, Outcome, job_line, run_once
 
 log = logging.getLogger("harness")
 #: run-only keys ``python -m harness`` adds to every command line (not part of a record's overrides)
@@ -83,7 +83,7 @@ def _report_single(outcome: Outcome, line: str, spec: JobSpec, cfg: DictConfig, 
     for name in sorted(p.name for p in spec.output_dir.iterdir() if p.suffix in (".json", ".csv")):
         print(f"  {name}")
     if cfg.plot and (spec.output_dir / "trace.csv").exists():
-        from harness import plot
+        from harness.report import draw as plot
 
         for path in plot.plot_run(spec.output_dir):
             print(f"  {Path(path).name}")

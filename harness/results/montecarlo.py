@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from harness.arms import Arm
-from harness.records import declared, run_table
+from harness.results.arms import Arm
+from harness.results.records import declared, run_table
 
 MC_STATISTICS = ("per_run", "mc_time", "mc_mean")
 #: the columns :func:`summaries` adds per arm and curve

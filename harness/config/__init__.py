@@ -1,9 +1,10 @@
-"""The composed configuration outside the command line: the bundled config directory and Hydra's compose API.
+"""The config: the bundled ``conf/``, composing and listing jobs through Hydra's compose API (this module); the schema
+is :mod:`harness.config.schema`.
 
 ``python -m harness`` composes through ``@hydra.main``; everything else that needs the same configuration
 (the companion commands, the Python API, a notebook) calls :func:`compose`, which sees the same search path
 (the bundled ``conf/``, ``--config-dir`` folders given as ``config_dirs``, installed search-path plugins) and
-the same schema (registered when :mod:`harness.schema` is imported, which ``import harness`` does).
+the same schema (registered when :mod:`harness.config.schema` is imported, which ``import harness`` does).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-import harness.schema  # noqa: F401 - registers the top-level schema the config's defaults list names
+import harness.config.schema  # noqa: F401 - registers the top-level schema the config's defaults list names
 
 
 def job_key(job) -> tuple[str, ...]:
@@ -24,7 +25,7 @@ def job_key(job) -> tuple[str, ...]:
 
 
 #: ``conf/`` beside the packages: the repo root in an editable install, site-packages in a wheel install
-CONFIG_DIR = str(Path(__file__).resolve().parent.parent / "conf")
+CONFIG_DIR = str(Path(__file__).resolve().parents[2] / "conf")
 
 
 def _searchpath(config_dirs) -> list[str]:

@@ -49,7 +49,7 @@ def terminal_progress(enabled: bool = True, stream=None):
 
 
 class SweepProgress:
-    """Watches a sweep's ledger (:mod:`harness.ledger`) from the process that launched it and shows each job
+    """Watches a sweep's ledger (:mod:`harness.running.ledger`) from the process that launched it and shows each job
     as it finishes, whichever launcher ran it: a tqdm bar with the job lines above it on a terminal, else one
     line per job ending ``[3/10 done, 1 failed, 00:12 elapsed, ETA 00:28]``."""
 
@@ -77,7 +77,7 @@ class SweepProgress:
             self.poll()
 
     def poll(self) -> None:
-        from harness import ledger
+        from harness.running import ledger
 
         for entry in ledger.entries(self.sweep_dir, self.sweep_id, set(self.seen)):
             self.seen[entry["job"]] = entry

@@ -4,11 +4,11 @@ it runs, then counts, summary tables and failures.
 Every route runs a sweep through one Hydra multirun: ``python -m harness -m ...`` (its ``__main__``),
 :func:`harness.sweep` (the same Hydra app in this process) and a study (``python -m harness`` in a
 subprocess). The driver holds a :class:`SweepRun` while Hydra runs (``with SweepRun() as run:``); the harness's
-sweeper (:mod:`harness.sweeper`) checks every job into it before any runs, the task (:mod:`harness.app`) runs
+sweeper (:mod:`harness.running.sweeper`) checks every job into it before any runs, the task (:mod:`harness.running.app`) runs
 each job and reports to it, and this callback starts its progress and ends it with the counts and tables.
 Hydra skips ``on_multirun_end`` when a job raises, which is why the task records failures instead of
 raising. The counts, the failures and the exit code are this sweep's own, read from its ledger
-(:mod:`harness.ledger`): a folder reused by earlier sweeps or shared with a concurrent one holds records that
+(:mod:`harness.running.ledger`): a folder reused by earlier sweeps or shared with a concurrent one holds records that
 are not this sweep's jobs. The tables read every ``ok`` record of the folder (an arm grows over reruns), and
 records of different configs are split, not pooled (:func:`harness.report.build_summary`). Everything is read
 back from disk, so it works the same for every launcher (jobs in this process, in joblib workers, on cluster
@@ -26,8 +26,8 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from harness import ledger
-from harness.records import read_records, warnings_as_lines
+from harness.running import ledger
+from harness.results.records import read_records, warnings_as_lines
 
 _CURRENT: contextvars.ContextVar["SweepRun | None"] = contextvars.ContextVar("harness_sweep_run", default=None)
 
@@ -86,7 +86,7 @@ class SweepRun:
         self.sweep_id = config.sweep_id or self.sweep_id or ledger.new_sweep_id()
 
     def start_progress(self, total: int | None) -> None:
-        from harness.progress import SweepProgress
+        from harness.running.progress import SweepProgress
 
         self.total = total
         if self.progress is None:
@@ -110,7 +110,7 @@ class SweepRun:
 def job_count(config: DictConfig) -> int | None:
     """The number of jobs of the multirun, where Hydra's basic sweeper makes them (else ``None``)."""
     from harness.config import sweep_jobs
-    from harness.preflight import BASIC_SWEEPER
+    from harness.running.preflight import BASIC_SWEEPER
 
     sweeper = config.hydra.sweeper
     if sweeper.get("_target_") != BASIC_SWEEPER:
@@ -131,7 +131,7 @@ class SweepSummary(Callback):
         run = _CURRENT.get()
         if run is None:  # Hydra's app run without a driver (not ``python -m harness``): this callback keeps one
             run = self._own = SweepRun().__enter__()
-        from harness.preflight import HARNESS_SWEEPER
+        from harness.running.preflight import HARNESS_SWEEPER
 
         run.start(config)
         if config.hydra.sweeper.get("_target_") != HARNESS_SWEEPER:
@@ -163,7 +163,7 @@ def finish(sweep_dir: Path, sweep_id: str, jobs: list[dict], total: int | None, 
     print(f"sweep {sweep_dir}: " + ", ".join(parts), flush=True)
     records = warnings_as_lines(read_records, sweep_dir)
     summary = _write_tables(records, sweep_dir, report) if any(r["status"] == "ok" for r in records) else None
-    from harness.results import archive_hint
+    from harness.results.resultset import archive_hint
 
     hint = archive_hint(records, Path(sweep_dir))
     if hint:

@@ -137,12 +137,12 @@ def read_record(path: Path) -> dict | None:
 
 def run_table(record: dict, name: str, columns=None) -> "pd.DataFrame | None":
     """A run's table ``name`` (``trace`` or one of the problem's named tables), with only ``columns`` where
-    given: from the archive for an archived run (:mod:`harness.archive`), else ``<name>.csv`` beside its record;
+    given: from the archive for an archived run (:mod:`harness.results.archive`), else ``<name>.csv`` beside its record;
     ``None`` when the run has none, it is empty or unreadable."""
     import pandas as pd
 
     if record.get("archive"):
-        from harness.archive import part_table
+        from harness.results.archive import part_table
 
         table = part_table(record["path"], record["config_hash"], record["seed"], name)
         if table is not None and columns is not None:
@@ -234,3 +234,42 @@ def headline_names(declared_metrics: dict[str, dict], present: list[str]) -> lis
 def timing_names(records: list[dict]) -> list[str]:
     """Every timing some record carries, in first-seen order."""
     return list(dict.fromkeys(name for record in records for name in (record.get("timings") or {})))
+
+
+# ------------------------------------------------------------------------------------------ sweep settings
+def sweep_settings(sweep_dir: Path) -> dict:
+    """What the sweep's ``multirun.yaml`` says: ``by``, ``metrics``, ``control`` and ``reference`` (its
+    ``report`` section) and ``order`` (key -> values in the order the sweep listed them); empty when there is
+    no readable file."""
+    try:
+        import yaml
+
+        config = yaml.safe_load((Path(sweep_dir) / "multirun.yaml").read_text(encoding="utf-8")) or {}
+    except Exception:  # noqa: BLE001 - no file, or not YAML: the sweep is drawn without it
+        return {}
+    report = config.get("report") if isinstance(config.get("report"), dict) else {}
+    hydra = config.get("hydra") if isinstance(config.get("hydra"), dict) else {}
+    sweeps = []
+    params = (hydra.get("sweeper") or {}).get("params") if isinstance(hydra.get("sweeper"), dict) else None
+    if isinstance(params, dict):
+        sweeps += [f"{key}={value}" for key, value in params.items()]
+    overrides = hydra.get("overrides") if isinstance(hydra.get("overrides"), dict) else {}
+    sweeps += [str(o) for o in (overrides.get("task") or [])]
+    from harness.config.schema import run_only_keys
+
+    run_only, order = set(run_only_keys()), {}
+    for override in sweeps:
+        key, _, values = override.partition("=")
+        if values and "(" not in values:
+            if key.lstrip("+~") not in run_only:  # launch_dir, sweep_id: where and how it ran, not its arms
+                order.setdefault(key.lstrip("+~"), [v.strip() for v in values.split(",")])
+    return {
+        "by": _as_list(report.get("by")), "metrics": _as_list(report.get("metrics")), "order": order,
+        "control": report.get("control"), "reference": report.get("reference"),
+    }
+
+
+def _as_list(value) -> list[str]:
+    if value is None:
+        return []
+    return [str(v) for v in (value if isinstance(value, (list, tuple)) else [value])]

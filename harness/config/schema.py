@@ -25,7 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from harness.checks import ConfigError
-from harness.stats import NEGLIGIBLE_A12
+from harness.indicators.stats import NEGLIGIBLE_A12
 
 
 @dataclass
@@ -61,7 +61,7 @@ class HarnessConfig:
 
 @dataclass
 class HarnessSweeperConf:
-    """``hydra/sweeper=harness`` (the default, :mod:`harness.sweeper`): the basic sweeper's settings."""
+    """``hydra/sweeper=harness`` (the default, :mod:`harness.running.sweeper`): the basic sweeper's settings."""
 
     _target_: str = "hydra_plugins.harness_sweeper.HarnessSweeper"
     max_batch_size: Optional[int] = None
@@ -70,7 +70,7 @@ class HarnessSweeperConf:
 
 @dataclass
 class HarnessLauncherConf:
-    """``hydra/launcher=harness`` (the default, :mod:`harness.sweeper`): the jobs in this process, in turn."""
+    """``hydra/launcher=harness`` (the default, :mod:`harness.running.sweeper`): the jobs in this process, in turn."""
 
     _target_: str = "hydra_plugins.harness_sweeper.HarnessLauncher"
 

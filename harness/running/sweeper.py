@@ -4,14 +4,14 @@ of a preset's ``hydra.sweeper.params``, in batches of ``max_batch_size``) whose 
 any folder is made, and then handed to the configured launcher (in this process, joblib, submitit, Ray).
 
 A sweeper plugin through Hydra's public API (:class:`hydra.plugins.sweeper.Sweeper`, its config stored in the
-ConfigStore by :mod:`harness.schema`). Each job is composed by Hydra's own config loader
-(``load_sweep_config``, as every launcher composes it) and checked as it would run (:func:`harness.preflight.
+ConfigStore by :mod:`harness.config.schema`). Each job is composed by Hydra's own config loader
+(``load_sweep_config``, as every launcher composes it) and checked as it would run (:func:`harness.running.preflight.
 check_config`: the framework's keys, each plugin node, each plugin built); jobs that differ only in their seed
 compose alike, so one of them is checked for all and the others' seeds are checked as integers. A checked
 job's config and the problem and optimizer its check built go into the process's
-:class:`harness.multirun.SweepRun`, and that job, when it runs in this process, runs them instead of building
+:class:`harness.running.multirun.SweepRun`, and that job, when it runs in this process, runs them instead of building
 them again. A config error stops the sweep before anything is written: it is kept in the
-:class:`~harness.multirun.SweepRun` (``python -m harness`` prints it as one line and exits 2,
+:class:`~harness.running.multirun.SweepRun` (``python -m harness`` prints it as one line and exits 2,
 :func:`harness.sweep` raises it) and no job is launched.
 """
 
@@ -27,14 +27,14 @@ log = logging.getLogger(__name__)
 
 
 def sweep(sweeper, arguments: list[str]) -> Any:
-    """:meth:`HarnessSweeper.sweep`: list the jobs, check them into the :class:`~harness.multirun.SweepRun`
+    """:meth:`HarnessSweeper.sweep`: list the jobs, check them into the :class:`~harness.running.multirun.SweepRun`
     (or keep its error and launch nothing), then launch them batch by batch as Hydra's basic sweeper does."""
     from hydra.errors import HydraException
 
     from harness.checks import ConfigError
     from harness.config import sweep_jobs
-    from harness.multirun import SweepRun
-    from harness.preflight import CommandError, one_line
+    from harness.running.multirun import SweepRun
+    from harness.running.preflight import CommandError, one_line
 
     run = SweepRun.current()
     try:
@@ -64,10 +64,10 @@ def sweep(sweeper, arguments: list[str]) -> Any:
 def check(sweeper, jobs: list[list[str]], arguments: list[str], run) -> None:
     """Compose and check one job per distinct :func:`harness.config.job_key` with the sweeper's config loader,
     and keep its config and what its check built in ``run``; raises :class:`~harness.checks.ConfigError` or
-    :class:`~harness.preflight.CommandError`."""
+    :class:`~harness.running.preflight.CommandError`."""
     from harness.config import job_key
-    from harness.multirun import Prepared
-    from harness.preflight import check_config, check_job_list, compose_job
+    from harness.running.multirun import Prepared
+    from harness.running.preflight import check_config, check_job_list, compose_job
 
     check_job_list(jobs, arguments)
     loader, master = sweeper.hydra_context.config_loader, sweeper.config
@@ -88,7 +88,7 @@ def launch(launcher, job_overrides, initial_job_idx: int):
     from hydra.core.utils import configure_log, filter_overrides, run_job, setup_globals
     from omegaconf import open_dict
 
-    from harness.multirun import SweepRun
+    from harness.running.multirun import SweepRun
 
     config, context = launcher.config, launcher.hydra_context
     setup_globals()

@@ -17,7 +17,7 @@ import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from harness.records import atomic_write_text
+from harness.results.records import atomic_write_text
 
 
 @dataclass(frozen=True)
@@ -106,12 +106,12 @@ def run_sweeps(sweeps: list[Sweep], out: Path, jobs: int, extra: list[str]) -> t
 
 def archived_seeds(sweep: Sweep, extra: list[str] = (), archive: Path | None = None) -> tuple[set[int], str | None]:
     """The seeds of ``range(sweep.seeds)`` all of whose jobs the archive's part ``<reading>/<experiment>`` holds
-    (:mod:`harness.archive`), and a note when that part ran another problem than the sweep would now (its
+    (:mod:`harness.results.archive`), and a note when that part ran another problem than the sweep would now (its
     runs are then not counted: they are run again)."""
     from hydra.utils import get_class
     from omegaconf import OmegaConf
 
-    from harness.archive import ArchiveError, differences, find_part, read_part, read_part_file
+    from harness.results.archive import ArchiveError, differences, find_part, read_part, read_part_file
     from harness.config import compose, sweep_jobs
 
     if not sweep.experiment:

@@ -1,6 +1,6 @@
 """Arms: the groups of runs a comparison is made between, how they are found, named and ordered.
 
-One definition for the tables (:mod:`harness.report`), the figures (:mod:`harness.plot`) and any study's
+One definition for the tables (:mod:`harness.report`), the figures (:mod:`harness.report.draw`) and any study's
 claims: an arm is the set of ``ok`` records that share the values of some config keys (``optimizer``,
 ``problem.theta0``, ...), its runs told apart by seed.
 """
@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from harness.records import flatten
+from harness.results.records import flatten
 
 #: config keys that never tell arms apart
 NOT_ARM_KEYS = ("seed",)

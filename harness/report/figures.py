@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.arms import Arm
-from harness.records import declared
+from harness.results.arms import Arm
+from harness.results.records import declared
 
 DEFAULT_FORMATS = ("png",)
 DPI = {"png": 110, "pdf": 150, "svg": 150}
@@ -133,7 +133,7 @@ def draw_boxplots(arms: list[Arm], out_dir: Path, settings: dict, arm_colors=Non
 def draw_error_curves(arms: list[Arm], out_dir: Path, settings: dict, arm_colors=None) -> list[Path]:
     """One panel per declared error curve: the Monte Carlo RMSE(t) over each arm's runs (solid) and, where the
     problem declares one, the RMS over the runs of their bound (dashed; labelled a bound only where it holds)."""
-    from harness.montecarlo import curves
+    from harness.results.montecarlo import curves
 
     records = [r for arm in arms for r in arm.records]
     declared_curves = declared(records, "error_curves")

@@ -1,7 +1,7 @@
 """Pareto dominance on objective matrices (minimisation): the one non-dominated filter of the code base.
 
 Two objectives (the common case, and the archives' hot path) use an exact sort, compiled
-(:mod:`harness.dominance_kernels`, imported on the first call, so importing this module does not load
+(:mod:`harness.indicators.dominance_kernels`, imported on the first call, so importing this module does not load
 numba): ordered by ``(f1, f2)``, a row is dominated iff an earlier row has ``f2`` at most its own, unless
 that row is identical to it. More objectives, or NaN, go to moocore. Both follow moocore's semantics: a row
 is kept when no other row dominates it (``all(<=)`` and ``any(<)``); of identical rows all are kept with
@@ -35,8 +35,8 @@ def nondominated_mask(F: np.ndarray, keep_duplicates: bool = False) -> np.ndarra
 
 
 def compiled():
-    """:mod:`harness.dominance_kernels`, imported (with numba) on first use."""
-    from harness import dominance_kernels
+    """:mod:`harness.indicators.dominance_kernels`, imported (with numba) on first use."""
+    from harness.indicators import dominance_kernels
 
     return dominance_kernels
 

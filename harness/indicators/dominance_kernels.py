@@ -1,7 +1,7 @@
-"""Compiled (numba) kernels behind :mod:`harness.dominance`: a stable lexicographic order of rows and the
+"""Compiled (numba) kernels behind :mod:`harness.indicators.dominance`: a stable lexicographic order of rows and the
 exact two-objective non-dominated filter.
 
-This module imports numba, which costs about half a second: :mod:`harness.dominance` imports it on the first
+This module imports numba, which costs about half a second: :mod:`harness.indicators.dominance` imports it on the first
 filter call, never at import. Compiled code is cached on disk (``cache=True``, in ``__pycache__`` beside this
 file, or numba's user cache directory when that is not writable), so the compile cost is paid once per
 install; every later process, joblib workers included, loads the cached machine code. Numba's cache of a
