@@ -19,6 +19,13 @@ import numpy as np
 from .ekf import measurement_jacobian
 
 
+def information_update(C, H, noise_var: float) -> np.ndarray:
+    """``(C^-1 + H^T H / sigma^2)^-1`` by the matrix inversion lemma: one scalar measurement's information added
+    to the bound's covariance ``C`` (no matrix inverse)."""
+    CH = C @ H
+    return C - np.outer(CH, CH) / (float(H @ CH) + noise_var)
+
+
 class PosteriorCRLB:
     """The bound's covariance ``C = J^-1`` (3, 3); one :meth:`step` per measurement."""
 
@@ -30,9 +37,7 @@ class PosteriorCRLB:
     def step(self, x_target: float, y_target: float, x_uav: float, y_uav: float) -> None:
         """Add one sampling interval and one bearing taken from ``(x_uav, y_uav)`` of the true target."""
         C = self.C + self.Q
-        H = measurement_jacobian(x_target, y_target, x_uav, y_uav)
-        CH = C @ H
-        self.C = C - np.outer(CH, CH) / (float(H @ CH) + self.noise_var)
+        self.C = information_update(C, measurement_jacobian(x_target, y_target, x_uav, y_uav), self.noise_var)
 
     @property
     def position_bound(self) -> float:

@@ -31,6 +31,16 @@ def predicted_bearing(state: np.ndarray, x_uav: float, y_uav: float) -> float:
     return float(np.arctan2(state[1] - y_uav, state[0] - x_uav) + state[2])
 
 
+def joseph_update(x, P, H, innovation: float, noise_var: float, eye) -> tuple[np.ndarray, np.ndarray, float]:
+    """The Kalman update of a scalar measurement: ``(x + K nu, Joseph-form P, S)`` from the predicted ``x``, ``P``,
+    the Jacobian row ``H``, the innovation ``nu``, the noise variance and the identity of ``P``'s size."""
+    PH = P @ H
+    S = float(H @ PH) + noise_var
+    K = PH / S
+    A = eye - np.outer(K, H)
+    return x + K * innovation, A @ P @ A.T + noise_var * np.outer(K, K), S
+
+
 class BearingBiasEKF:
     """The filter's state ``x`` (3,) and covariance ``P`` (3, 3); one :meth:`step` per measurement.
 
@@ -55,12 +65,7 @@ class BearingBiasEKF:
         """Predict one sampling interval, then update with the bearing ``z`` (rad) taken from ``(x_uav, y_uav)``."""
         P = self.P + self.Q
         H = measurement_jacobian(self.x[0], self.x[1], x_uav, y_uav)
-        PH = P @ H
-        S = float(H @ PH) + self.noise_var
-        K = PH / S
         innovation = float(wrap(z - predicted_bearing(self.x, x_uav, y_uav)))
-        self.x = self.x + K * innovation
-        A = self._eye - np.outer(K, H)
-        self.P = A @ P @ A.T + self.noise_var * np.outer(K, K)
+        self.x, self.P, S = joseph_update(self.x, P, H, innovation, self.noise_var, self._eye)
         self.last_innovation = innovation
         self.last_innovation_var = S

@@ -39,13 +39,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from harness.api import ArchiveColumn, ErrorCurve, Figures, NullProgress, Reference, RunResult
-from harness.checks import require, require_range
+from harness.checks import require
 
 from .cbf import barrier, cbf_margin
 from .crlb import PosteriorCRLB
 from .ekf import BearingBiasEKF
 from .geometry import bearing, distance, separation_angle, wrap
-from .kinematics import INTEGRATORS, propagate
+from .kinematics import propagate
+from .loop_config import check_loop_keys, step_settings
 from .measurement import draw_noise, measure_bearing
 from .observability import (
     DEFAULT_RANK_RTOL,
@@ -54,9 +55,9 @@ from .observability import (
     matrix_rank,
 )
 from .metrics import FRONT_TIMES, METRIC_INFO, episode_metrics, score_front
-from .readings import PRIORS, TOPSIS, X0
+from .readings import PRIORS, X0
 from .reference_front import ReferenceFrontGrid
-from .selection import SELECTIONS, Choice, choose
+from .selection import Choice, choose
 from .step_problem import StepProblem, StepSettings
 
 MODES = ("open", "closed")
@@ -199,29 +200,19 @@ class BearingOnlyProblem:
         rank_rtol: float = DEFAULT_RANK_RTOL,
         budget: int | None = 1100,
     ):
-        require(np.isfinite(dt) and dt > 0, "dt", f"must be > 0 s, got {dt}")
-        require(np.isfinite(duration) and duration > 0, "duration", f"must be > 0 s, got {duration}")
-        require(duration >= dt, "duration", f"must be at least one step (dt = {dt} s), got {duration}")
+        check_loop_keys(
+            duration=duration, dt=dt, theta0=theta0, selection=selection, integrator=integrator, topsis=topsis,
+            v_min=v_min, v_max=v_max, omega_min=omega_min, omega_max=omega_max, delta=delta, delta_min=delta_min,
+            delta_max=delta_max, noise_std=noise_std, r_safe=r_safe, r_switch=r_switch, horizon=horizon,
+            rank_rtol=rank_rtol, budget=budget,
+        )
         require(mode in MODES, "mode", f"must be one of {', '.join(MODES)}, got {mode!r}")
-        require(selection in SELECTIONS, "selection", f"must be one of {', '.join(SELECTIONS)}, got {selection!r}")
-        require(integrator in INTEGRATORS, "integrator", f"must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
         require(ekf_input in EKF_INPUTS, "ekf_input", f"must be one of {', '.join(EKF_INPUTS)}, got {ekf_input!r}")
         require(
             planner_target in PLANNER_TARGETS,
             "planner_target",
             f"must be one of {', '.join(PLANNER_TARGETS)}, got {planner_target!r}",
         )
-        # an initial heading past a full turn would be wrapped without a word: the documented range is one turn
-        require(-180.0 <= theta0 <= 180.0, "theta0", f"must be within [-180, 180] deg, got {theta0:g}")
-        require(v_min > 0, "v_min", f"must be > 0 m/s (the CBF and observability need V > 0), got {v_min}")
-        require_range(v_min, v_max, "v_min")
-        require_range(omega_min, omega_max, "omega_min")
-        require(delta_min >= 0, "delta_min", f"must be >= 0 1/s, got {delta_min}")
-        require_range(delta_min, delta_max, "delta_min")
-        require(delta is None or delta > 0, "delta", f"must be null (optimized) or > 0 1/s, got {delta}")
-        require(noise_std > 0, "noise_std", f"must be > 0 deg, got {noise_std}")
-        require(r_safe >= 0, "r_safe", f"must be >= 0 m, got {r_safe}")
-        require(r_switch >= 0, "r_switch", f"must be >= 0 m, got {r_switch}")
         require(prior in PRIORS, "prior", f"must be one of {', '.join(PRIORS)}, got {prior!r}")
         reading = PRIORS[prior]
         bias0 = reading.bias0_deg if bias0 is None else bias0
@@ -232,12 +223,8 @@ class BearingOnlyProblem:
         require(q_pos_std >= 0, "q_pos_std", f"must be >= 0 m, got {q_pos_std}")
         require(q_bias_std >= 0, "q_bias_std", f"must be >= 0 deg, got {q_bias_std}")
         require(x0 in X0, "x0", f"must be one of {', '.join(X0)}, got {x0!r}")
-        require(topsis in TOPSIS, "topsis", f"must be one of {', '.join(TOPSIS)}, got {topsis!r}")
-        require(horizon >= 1, "horizon", f"must be >= 1 step, got {horizon}")
         require(front_every >= 0, "front_every", f"must be >= 0 steps (0: only at t = 10 s, 50 s), got {front_every}")
         require(front_grid >= 2, "front_grid", f"must be >= 2 points per axis, got {front_grid}")
-        require(0 < rank_rtol < 1, "rank_rtol", f"must be in (0, 1), got {rank_rtol}")
-        require(budget is None or budget >= 1, "budget", f"must be >= 1 evaluation per step or null, got {budget}")
         require(
             (uav_x0, uav_y0) != (target_x, target_y), "uav_x0", "the UAV must not start on the target"
         )
@@ -259,19 +246,10 @@ class BearingOnlyProblem:
         self.ekf_input, self.planner_target = ekf_input, planner_target
         self.front_every, self.front_grid = int(front_every), int(front_grid)
         self.rank_rtol = float(rank_rtol)
-        self.settings = StepSettings(
-            v_min=float(v_min),
-            v_max=float(v_max),
-            omega_min=float(np.deg2rad(omega_min)),
-            omega_max=float(np.deg2rad(omega_max)),
-            delta_min=float(delta_min),
-            delta_max=float(delta_max),
-            fixed_delta=None if delta is None else float(delta),
-            r_safe=self.r_safe,
-            dt=self.dt,
-            horizon=self.horizon,
-            integrator=integrator,
-            max_evals=budget,
+        self.settings = step_settings(
+            dt=self.dt, v_min=v_min, v_max=v_max, omega_min=omega_min, omega_max=omega_max, delta=delta,
+            delta_min=delta_min, delta_max=delta_max, r_safe=self.r_safe, horizon=horizon, integrator=integrator,
+            budget=budget,
         )
         #: step index -> time (s) of the always-scored fronts (paper Fig. 13) that fall inside the episode
         self.front_steps_fixed = {int(round(t / self.dt)): t for t in FRONT_TIMES if round(t / self.dt) < self.n_steps}
@@ -484,16 +462,7 @@ class Episode:
         self.x, self.y, self.theta = (float(a) for a in state)
 
     def trace(self):
-        import pandas as pd
-
-        trace = pd.DataFrame(self.columns)
-        trace["chosen_by"] = self.chosen_by
-        for c in DEGREE_COLUMNS:
-            trace[c] = np.rad2deg(trace[c])
-        for c in INTEGER_COLUMNS:
-            trace[c] = trace[c].astype(int)
-        trace["infeasible"] = trace["infeasible"].astype(bool)
-        return trace[list(TRACE_COLUMNS)]
+        return trace_table(self.columns, self.chosen_by, TRACE_COLUMNS, DEGREE_COLUMNS, INTEGER_COLUMNS)
 
     def result(self) -> RunResult:
         import pandas as pd
@@ -502,6 +471,20 @@ class Episode:
         metrics = episode_metrics(trace, self.problem.r_safe, self.front_scores, self.fixed_scores, self.grid)
         tables = {"fronts": pd.concat(self.front_rows, ignore_index=True)} if self.front_rows else {}
         return RunResult(metrics=metrics, trace=trace, tables=tables, timings=dict(self.seconds))
+
+
+def trace_table(columns: dict, chosen_by: np.ndarray, order, degree_columns, integer_columns):
+    """The trace as a table in ``order``: the radian columns in degrees, counts as integers, the flags as booleans."""
+    import pandas as pd
+
+    trace = pd.DataFrame(columns)
+    trace["chosen_by"] = chosen_by
+    for c in degree_columns:
+        trace[c] = np.rad2deg(trace[c])
+    for c in integer_columns:
+        trace[c] = trace[c].astype(int)
+    trace["infeasible"] = trace["infeasible"].astype(bool)
+    return trace[list(order)]
 
 
 def _front_table(t: float, kind: str, X: np.ndarray, F: np.ndarray, feasible: bool, settings: StepSettings):
