@@ -12,6 +12,7 @@ One module per concept:
 - :mod:`.selection`: choosing the applied control from an optimizer's front (min f1, CRITIC + TOPSIS).
 - :mod:`.observability`: rank and condition number of the observability matrices.
 - :mod:`.crlb`: the posterior Cramer-Rao bound along the flown trajectory.
+- :mod:`.loop_config`: the configuration keys this loop shares with :mod:`problems.bearing_tracking`.
 - :mod:`.episode`: the closed loop, its metrics and trace (:class:`BearingOnlyProblem`).
 - :mod:`.figures`: the paper's Figure 8 panels drawn from a run's trace.
 """

@@ -200,12 +200,8 @@ class BearingOnlyProblem:
         rank_rtol: float = DEFAULT_RANK_RTOL,
         budget: int | None = 1100,
     ):
-        check_loop_keys(
-            duration=duration, dt=dt, theta0=theta0, selection=selection, integrator=integrator, topsis=topsis,
-            v_min=v_min, v_max=v_max, omega_min=omega_min, omega_max=omega_max, delta=delta, delta_min=delta_min,
-            delta_max=delta_max, noise_std=noise_std, r_safe=r_safe, r_switch=r_switch, horizon=horizon,
-            rank_rtol=rank_rtol, budget=budget,
-        )
+        arguments = dict(locals())  # the constructor's arguments by name, for the checks both loops share
+        check_loop_keys(arguments)
         require(mode in MODES, "mode", f"must be one of {', '.join(MODES)}, got {mode!r}")
         require(ekf_input in EKF_INPUTS, "ekf_input", f"must be one of {', '.join(EKF_INPUTS)}, got {ekf_input!r}")
         require(
@@ -246,11 +242,7 @@ class BearingOnlyProblem:
         self.ekf_input, self.planner_target = ekf_input, planner_target
         self.front_every, self.front_grid = int(front_every), int(front_grid)
         self.rank_rtol = float(rank_rtol)
-        self.settings = step_settings(
-            dt=self.dt, v_min=v_min, v_max=v_max, omega_min=omega_min, omega_max=omega_max, delta=delta,
-            delta_min=delta_min, delta_max=delta_max, r_safe=self.r_safe, horizon=horizon, integrator=integrator,
-            budget=budget,
-        )
+        self.settings = step_settings(arguments)
         #: step index -> time (s) of the always-scored fronts (paper Fig. 13) that fall inside the episode
         self.front_steps_fixed = {int(round(t / self.dt)): t for t in FRONT_TIMES if round(t / self.dt) < self.n_steps}
         self.scores_fronts = self.front_every > 0 or bool(self.front_steps_fixed)

@@ -33,6 +33,16 @@ def scene(record: dict) -> tuple[tuple[float, float], float, float]:
     return (float(problem["target_x"]), float(problem["target_y"])), float(problem["r_safe"]), float(problem["r_switch"])
 
 
+def draw_range(ax, t, trace: pd.DataFrame, r_safe: float, r_switch: float, title: str) -> None:
+    """The true and the planner's range over time with the R_safe and R_switch levels (m)."""
+    ax.plot(t, trace["range"], color="C0", label="true")
+    ax.plot(t, trace["planner_range"], color="C1", lw=0.8, alpha=0.7, label="planner's R_hat")
+    ax.axhline(r_safe, color="k", lw=0.8, label="R_safe")
+    ax.axhline(r_switch, color="0.6", lw=0.8, ls="--", label="R_switch")
+    ax.set(ylabel="m", title=title)
+    ax.legend(fontsize=7)
+
+
 def draw_figure8(trace: pd.DataFrame, record: dict, title: str | None = None):
     """The twelve Figure 8 panels as a matplotlib figure."""
     target, r_safe, r_switch = scene(record)
@@ -105,13 +115,7 @@ def draw_figure8(trace: pd.DataFrame, record: dict, title: str | None = None):
     ax["i"].plot(t, trace["delta"], color="C0", lw=0.8)
     ax["i"].set(ylabel="1/s", title="(i) CBF rate delta")
 
-    j = ax["j"]
-    j.plot(t, trace["range"], color="C0", label="true")
-    j.plot(t, trace["planner_range"], color="C1", lw=0.8, alpha=0.7, label="planner's R_hat")
-    j.axhline(r_safe, color="k", lw=0.8, label="R_safe")
-    j.axhline(r_switch, color="0.6", lw=0.8, ls="--", label="R_switch")
-    j.set(ylabel="m", title="(j) range R")
-    j.legend(fontsize=7)
+    draw_range(ax["j"], t, trace, r_safe, r_switch, "(j) range R")
 
     k = ax["k"]
     k.step(t, trace["rank"], where="post", color="C0", label="rank O (2 x 2)")

@@ -6,6 +6,9 @@ Values in the configuration's units: degrees (angles, turn rates in deg/s), metr
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
 
 from harness.checks import require, require_range
@@ -16,9 +19,15 @@ from .selection import SELECTIONS
 from .step_problem import StepSettings
 
 
-def check_loop_keys(*, duration, dt, theta0, selection, integrator, topsis, v_min, v_max, omega_min, omega_max,
-                    delta, delta_min, delta_max, noise_std, r_safe, r_switch, horizon, rank_rtol, budget) -> None:
-    """Refuse a bad shared key with :class:`harness.checks.ConfigError` naming it."""
+def check_loop_keys(config: Mapping[str, Any]) -> None:
+    """Refuse a bad shared key of ``config`` (a loop's constructor arguments, by name) with
+    :class:`harness.checks.ConfigError` naming it."""
+    duration, dt, theta0 = config["duration"], config["dt"], config["theta0"]
+    selection, integrator, topsis = config["selection"], config["integrator"], config["topsis"]
+    v_min, v_max, omega_min, omega_max = config["v_min"], config["v_max"], config["omega_min"], config["omega_max"]
+    delta, delta_min, delta_max = config["delta"], config["delta_min"], config["delta_max"]
+    noise_std, r_safe, r_switch = config["noise_std"], config["r_safe"], config["r_switch"]
+    horizon, rank_rtol, budget = config["horizon"], config["rank_rtol"], config["budget"]
     require(np.isfinite(dt) and dt > 0, "dt", f"must be > 0 s, got {dt}")
     require(np.isfinite(duration) and duration > 0, "duration", f"must be > 0 s, got {duration}")
     require(duration >= dt, "duration", f"must be at least one step (dt = {dt} s), got {duration}")
@@ -41,20 +50,20 @@ def check_loop_keys(*, duration, dt, theta0, selection, integrator, topsis, v_mi
     require(budget is None or budget >= 1, "budget", f"must be >= 1 evaluation per step or null, got {budget}")
 
 
-def step_settings(*, dt, v_min, v_max, omega_min, omega_max, delta, delta_min, delta_max, r_safe, horizon,
-                  integrator, budget) -> StepSettings:
+def step_settings(config: Mapping[str, Any]) -> StepSettings:
     """The step problems' :class:`.step_problem.StepSettings` from checked keys (turn rates converted to rad/s)."""
+    delta = config["delta"]
     return StepSettings(
-        v_min=float(v_min),
-        v_max=float(v_max),
-        omega_min=float(np.deg2rad(omega_min)),
-        omega_max=float(np.deg2rad(omega_max)),
-        delta_min=float(delta_min),
-        delta_max=float(delta_max),
+        v_min=float(config["v_min"]),
+        v_max=float(config["v_max"]),
+        omega_min=float(np.deg2rad(config["omega_min"])),
+        omega_max=float(np.deg2rad(config["omega_max"])),
+        delta_min=float(config["delta_min"]),
+        delta_max=float(config["delta_max"]),
         fixed_delta=None if delta is None else float(delta),
-        r_safe=float(r_safe),
-        dt=float(dt),
-        horizon=int(horizon),
-        integrator=integrator,
-        max_evals=budget,
+        r_safe=float(config["r_safe"]),
+        dt=float(config["dt"]),
+        horizon=int(config["horizon"]),
+        integrator=config["integrator"],
+        max_evals=config["budget"],
     )

@@ -126,12 +126,8 @@ class BearingTrackingProblem:
         rank_rtol: float = DEFAULT_RANK_RTOL,
         budget: int | None = 1100,
     ):
-        check_loop_keys(
-            duration=duration, dt=dt, theta0=theta0, selection=selection, integrator=integrator, topsis=topsis,
-            v_min=v_min, v_max=v_max, omega_min=omega_min, omega_max=omega_max, delta=delta, delta_min=delta_min,
-            delta_max=delta_max, noise_std=noise_std, r_safe=r_safe, r_switch=r_switch, horizon=horizon,
-            rank_rtol=rank_rtol, budget=budget,
-        )
+        arguments = dict(locals())  # the constructor's arguments by name, for the checks both loops share
+        check_loop_keys(arguments)
         require(np.isfinite(accel_psd) and accel_psd >= 0, "accel_psd", f"must be >= 0 m^2/s^3, got {accel_psd}")
         require(filter_accel_psd is None or filter_accel_psd >= 0, "filter_accel_psd",
                 f"must be null (accel_psd) or >= 0 m^2/s^3, got {filter_accel_psd}")
@@ -162,11 +158,7 @@ class BearingTrackingProblem:
         self.r_safe, self.r_switch = float(r_safe), float(r_switch)
         self.selection, self.topsis, self.integrator = selection, topsis, integrator
         self.rank_rtol = float(rank_rtol)
-        self.settings = step_settings(
-            dt=self.dt, v_min=v_min, v_max=v_max, omega_min=omega_min, omega_max=omega_max, delta=delta,
-            delta_min=delta_min, delta_max=delta_max, r_safe=self.r_safe, horizon=horizon, integrator=integrator,
-            budget=budget,
-        )
+        self.settings = step_settings(arguments)
 
     @property
     def error_curves(self) -> dict[str, ErrorCurve]:
@@ -291,7 +283,7 @@ class TrackingEpisode:
         row["rank"][k] = 2 if cond * p.rank_rtol < 1.0 else 1  # as bearing_only.observability.observability_rank
         row["cbf_value"][k] = barrier(r_x, r_y, u_x, u_y)
         row["cbf_margin"][k] = cbf_margin(r_x, r_y, cos_t, sin_t, v, truth[2], truth[3], omega, delta)
-        row["cbf_margin_planner"][k] = decision.problem.margin(v, omega, delta)
+        row["cbf_margin_planner"][k] = decision.problem.margin(omega, delta, v)
         row["planner_range"][k] = decision.planner_range
         row["n_front"][k], row["n_candidates"][k] = len(decision.X), choice.n_candidates
         row["infeasible"][k] = not choice.feasible

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from harness.figures import DEFAULT_FORMATS, new_figure, save
+from problems.bearing_only.figures import draw_range
 
 PANELS = "abcdef"
 
@@ -54,13 +55,7 @@ def draw_tracking(trace: pd.DataFrame, record: dict, title: str | None = None):
     d.set(ylabel="deg", title="(d) bias error")
     d.legend(fontsize=7)
 
-    e = ax["e"]
-    e.plot(t, trace["range"], color="C0", label="true")
-    e.plot(t, trace["planner_range"], color="C1", lw=0.8, alpha=0.7, label="planner's R_hat")
-    e.axhline(r_safe, color="k", lw=0.8, label="R_safe")
-    e.axhline(r_switch, color="0.6", lw=0.8, ls="--", label="R_switch")
-    e.set(ylabel="m", title="(e) range to the target")
-    e.legend(fontsize=7)
+    draw_range(ax["e"], t, trace, r_safe, r_switch, "(e) range to the target")
 
     f = ax["f"]
     f.plot(t, trace["v"], color="C0", lw=0.8, label="speed V (m/s)")

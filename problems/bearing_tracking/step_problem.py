@@ -21,10 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from harness.api import MOProblem
 from problems.bearing_only.geometry import wrap
 from problems.bearing_only.kinematics import unit_speed_step
-from problems.bearing_only.step_problem import StepSettings
+from problems.bearing_only.step_problem import StepProblem, StepSettings
 
 
 def relative_geometry(r_x, r_y, u_x, u_y):
@@ -58,26 +57,15 @@ def cbf_margin(r_x, r_y, cos_heading, sin_heading, speed, v_tx, v_ty, turn_rate,
     return delta * cross * cross / (range_sq * speed * speed) + 2.0 * cross * turn_rate * along / (range_sq * speed)
 
 
-class TrackingStepProblem(MOProblem):
-    """One control step's problem at UAV state ``(x, y, theta)`` toward the planner's moving target."""
-
-    n_obj = 2
-    n_ieq = 2
+class TrackingStepProblem(StepProblem):
+    """One control step's problem at UAV state ``(x, y, theta)`` toward the planner's moving target: the stationary
+    step problem (its current ``range`` and ``separation`` relative to ``p_tilde``) with the target's velocity."""
 
     def __init__(self, settings: StepSettings, x: float, y: float, theta: float, target_x: float, target_y: float,
                  target_vx: float, target_vy: float):
-        # bounds were validated in StepSettings (as for the stationary step problem)
-        self.settings = settings
-        self.n_var = settings.n_var
-        self.xl, self.xu = settings.xl, settings.xu
-        self.max_evals = settings.max_evals
-        self.x, self.y, self.theta = float(x), float(y), float(theta)
-        self.target_x, self.target_y = float(target_x), float(target_y)
+        super().__init__(settings, x, y, theta, target_x, target_y)
         self.target_vx, self.target_vy = float(target_vx), float(target_vy)
         self.r_x, self.r_y = self.target_x - self.x, self.target_y - self.y
-        self.range = float(np.hypot(self.r_x, self.r_y))
-        self.separation = float(wrap(np.arctan2(self.r_y, self.r_x) - theta))
-        self._cos_theta, self._sin_theta = float(np.cos(theta)), float(np.sin(theta))
 
     def objectives(self, speed, turn_rate, delta):
         """``(f1, f2, G1, G2)`` of controls given as broadcastable arrays."""
@@ -96,12 +84,12 @@ class TrackingStepProblem(MOProblem):
         return range1 - s.r_safe, f2, g1, s.r_safe - range1
 
     def evaluate(self, X):
-        X = np.asarray(X, dtype=float)
-        delta = X[:, 2] if self.settings.fixed_delta is None else self.settings.fixed_delta
-        f1, f2, g1, g2 = self.objectives(X[:, 0], X[:, 1], delta)
-        return np.column_stack((f1, f2)), np.column_stack((g1, g2))
+        """``F, G`` of the rows of ``X`` by :meth:`objectives` (numpy; the stationary compiled kernel is for its own
+        objectives)."""
+        return self.evaluate_numpy(X)
 
-    def margin(self, speed: float, turn_rate: float, delta: float) -> float:
-        """CBF margin (>= 0 feasible) of a control in this problem's (the planner's) geometry."""
+    def margin(self, turn_rate: float, delta: float, speed: float) -> float:
+        """CBF margin (>= 0 feasible) of a control in this problem's (the planner's) geometry; the speed matters at a
+        moving target."""
         return float(cbf_margin(self.r_x, self.r_y, self._cos_theta, self._sin_theta, speed, self.target_vx,
                                 self.target_vy, turn_rate, delta))

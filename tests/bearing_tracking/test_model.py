@@ -118,7 +118,7 @@ def test_step_problem_for_a_motionless_target_is_the_stationary_one():
         F1, G1 = moving.evaluate(X)
         np.testing.assert_allclose(F1, F0, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(G1, G0, rtol=1e-9, atol=1e-12)
-        assert moving.margin(12.0, 0.1, 0.05) == pytest.approx(stationary.margin(0.1, 0.05), rel=1e-12)
+        assert moving.margin(0.1, 0.05, 12.0) == pytest.approx(stationary.margin(0.1, 0.05), rel=1e-12)
 
 
 def test_cbf_is_the_barrier_rate_along_the_true_motion():
