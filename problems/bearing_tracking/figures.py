@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.figures import DEFAULT_FORMATS, new_figure, save
+from harness.report.figures import DEFAULT_FORMATS, new_figure, save
 from problems.bearing_only.figures import draw_range
 
 PANELS = "abcdef"

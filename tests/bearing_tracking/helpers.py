@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from harness.api import NullProgress
-from harness.measure import MeasuredOptimizer
+from harness.running.measure import MeasuredOptimizer
 from problems.bearing_tracking.episode import BearingTrackingProblem, TrackingEpisode
 from tests.bearing_only.helpers import RandomSearch
 

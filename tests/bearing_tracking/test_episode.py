@@ -91,7 +91,7 @@ def test_command_line_flies_tracks_and_sweeps(cli):
     trace = pd.read_csv(job / "trace.csv")
     assert len(trace) == 50 and {"x_t", "vx_hat", "pcrb_pos", "nees"} <= set(trace.columns)
 
-    from harness.plot import plot_run
+    from harness.report.draw import plot_run
 
     assert {p.name for p in plot_run(job)} == {"tracking.png"}
 
