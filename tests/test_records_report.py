@@ -136,3 +136,14 @@ def test_default_tables_show_the_headline_metrics_and_all_shows_every_one(result
     default = set(report.build_summary(records)["metric"])
     everything = set(report.build_summary(records, everything=True)["metric"])
     assert default == {"igd", "hv"} and everything == {"igd", "hv", "n_front"}
+
+
+def test_a_folders_equal_declarations_are_one_dict_and_merge_as_in_record_order(tmp_path):
+    from harness.results.records import declared, share_declarations
+
+    a = {"metrics": {"x": {"direction": "min"}}}
+    b = {"metrics": {"x": {"direction": "max"}, "y": {"direction": "min"}}}
+    records = share_declarations([{"declarations": dict(a)}, {"declarations": dict(b)}, {"declarations": dict(a)}])
+    assert records[0]["declarations"] is records[2]["declarations"]
+    # the last record's entry wins, as merging every record in order would give
+    assert declared(records, "metrics") == {"x": {"direction": "min"}, "y": {"direction": "min"}}

@@ -174,7 +174,23 @@ def read_records(root: Path) -> list[dict]:
     """Every readable record under ``root`` (a run directory, a sweep, or a whole results tree)."""
     root = Path(root)
     paths = [root] if root.is_file() else sorted(root.rglob(RECORD_NAME))
-    return [record for record in map(read_record, paths) if record is not None]
+    return share_declarations([record for record in map(read_record, paths) if record is not None])
+
+
+def share_declarations(records: list[dict]) -> list[dict]:
+    """``records`` with equal ``declarations`` made one shared dict (in place): a sweep's records all carry their
+    problem's declarations, most of each record's size, so a folder holds them once in memory and
+    :func:`declared` merges each distinct one once."""
+    distinct: list[dict] = []  # a folder holds a few problems' declarations at most: compared, not hashed
+    for record in records:
+        own = record.get("declarations")
+        if isinstance(own, dict):
+            same = next((d for d in distinct if d == own), None)
+            if same is None:
+                distinct.append(own)
+            else:
+                record["declarations"] = same
+    return records
 
 
 def flatten(config: dict, prefix: str = "") -> dict[str, Any]:
@@ -210,9 +226,14 @@ def records_table(records: list[dict]) -> "pd.DataFrame":
 def declared(records: list[dict], what: str) -> dict[str, Any]:
     """One kind of the problems' declarations (``metrics``, ``figures``, ``references``, ``study``) over
     ``records``, merged in record order (a later record's entry replaces an earlier one of the same name)."""
+    # each distinct declarations dict once (shared ones: :func:`share_declarations`), at its last record's place
+    distinct: dict[int, dict] = {}
+    for record in reversed(records):
+        own = record.get("declarations") or {}
+        distinct.setdefault(id(own), own)
     merged: dict[str, Any] = {}
-    for record in records:
-        entry = (record.get("declarations") or {}).get(what)
+    for own in reversed(list(distinct.values())):
+        entry = own.get(what)
         if isinstance(entry, dict):
             merged.update(entry)
     return merged
