@@ -99,7 +99,12 @@ def experiment_section(name: str, runs: StudyRuns, readings: list[str]) -> tuple
         if not len(ok):
             lines += [f"No records under `{reading}/{sweep}/`.", ""]
             continue
-        summary = report.build_summary(records, by, metrics, control=control, reference=settings.get("reference"))
+        try:
+            summary = report.build_summary(records, by, metrics, control=control, reference=settings.get("reference"))
+        except report.ReportError as err:  # a sweep still running: its control arm not reached yet
+            held = ", ".join(f"{arm}: {n}" for arm, n in ok.groupby(by[-1], sort=False).size().items())
+            lines += [f"Not reported yet ({err}); runs so far (ok, per arm): {held}.", ""]
+            continue
         (out / reading / name).mkdir(parents=True, exist_ok=True)
         report.write_tables(summary, out / reading / name)
         arms = ", ".join(f"{arm}: {n}" for arm, n in ok.groupby(by[-1], sort=False).size().items())
