@@ -9,6 +9,7 @@ defaults:
   - _self_
 
 seed: 0            # one integer; split into independent problem and optimizer streams
+warm_start: false  # hand each optimizer call the previous call's front (docs/warm_start.md); false: every call cold
 launch_dir: .      # where relative output dirs start; python -m harness sets it to the current directory
 resume: true       # in a multirun, skip jobs whose ok record with the same config is already there
 sweep_id: ""       # which sweep a job belongs to (its counts and failures); python -m harness sets it per command

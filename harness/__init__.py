@@ -20,12 +20,13 @@ from harness.api import (
     Progress,
     Reference,
     RunResult,
+    WarmStartOptimizer,
 )
 
 __version__ = "0.1.0"
 __all__ = [
     "ArchiveColumn", "BenchmarkProblem", "ErrorCurve", "Figures", "Front", "MetricInfo", "MOProblem", "NullProgress", "Optimizer", "Progress",
-    "Reference", "RunResult", "__version__", "run", "sweep",
+    "Reference", "RunResult", "WarmStartOptimizer", "__version__", "run", "sweep",
 ]
 
 

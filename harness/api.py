@@ -5,7 +5,9 @@ Third-party plugins are written against these names; keep them stable.
 - :class:`MOProblem` is a vectorized multi-objective problem (the pymoo convention: minimise every
   objective, ``G <= 0`` is feasible).
 - :class:`Front` is what an optimizer returns: its non-dominated set.
-- :class:`Optimizer` is anything with ``minimize(problem: MOProblem, rng: numpy.random.Generator) -> Front``.
+- :class:`Optimizer` is anything with ``minimize(problem: MOProblem, rng: numpy.random.Generator) -> Front``;
+  one that also sets ``supports_warm_start = True`` takes ``minimize(problem, rng, warm_start=front)``, the
+  previous call's answer in the same run (:class:`WarmStartOptimizer`).
 - :class:`BenchmarkProblem` is what ``conf/problem/<name>.yaml`` builds: it has ``name`` and
   ``run(optimizer, rng, progress) -> RunResult``, where ``optimizer`` is the runner's :class:`MeasuredOptimizer`
   (``optimizer.minimize(problem) -> Front``, the rng already bound), so evaluation counting, timing and output
@@ -134,6 +136,25 @@ class Optimizer(Protocol):
     """Anything with this method is an optimizer plugin."""
 
     def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front: ...
+
+
+class WarmStartOptimizer(Protocol):
+    """An optimizer that can carry what one call found into the next call of the same run: the capability is
+    declared with the class attribute ``supports_warm_start = True``.
+
+    With ``warm_start=true`` in the config, every call of a run after the first is made as
+    ``minimize(problem, rng, warm_start=front)``: ``front`` is what the previous call returned, its ``X``
+    clipped into this problem's box, its ``F`` and ``G`` those of the previous call's problem (a closed loop's
+    problem changes between calls: evaluate the seeds on this one, which counts against ``max_evals``). The
+    first call, and every call with warm starts off, is made without the keyword, so an optimizer without
+    the capability never sees it (asking a run of one for warm starts is a config error). The memory is the
+    framework's (:class:`harness.measure.MeasuredOptimizer`), so the plugin keeps no state between calls,
+    and the budget stays the task's: seeding changes where the search starts, not what it may spend.
+    """
+
+    supports_warm_start: bool
+
+    def minimize(self, problem: MOProblem, rng: np.random.Generator, warm_start: Front | None = None) -> Front: ...
 
 
 class Progress(Protocol):

@@ -4,6 +4,10 @@ Every ``MOProblem`` handed to a plugin is wrapped in a :class:`CountingProblem`,
 and refuses those past the task's budget (``max_evals``), and every ``Front`` it returns is checked by
 :func:`check_front`, so evaluation counts, budgets, optimizer time and plugin errors are measured in one
 place, the same way for every plugin and every benchmark problem.
+
+Warm starts: with ``warm_start=True`` the boundary keeps the front each call returned and hands it to the
+run's next call (:func:`carried_front`) as ``minimize(problem, rng, warm_start=front)``, to plugins that
+declare the capability only (:func:`supports_warm_start`); the memory is the framework's, one per run.
 """
 
 from __future__ import annotations
@@ -82,24 +86,50 @@ def check_front(front, problem: MOProblem, plugin: str, atol: float = 1e-9) -> F
     return front
 
 
+def supports_warm_start(optimizer) -> bool:
+    """Whether ``optimizer`` declares the warm-start capability (a ``supports_warm_start = True`` attribute)."""
+    return getattr(optimizer, "supports_warm_start", False) is True
+
+
+def carried_front(previous: Front | None, problem: MOProblem) -> Front | None:
+    """What the next call on ``problem`` is handed of the ``previous`` call's answer: its members with ``X``
+    clipped into ``problem``'s box (the box may move between calls), ``F`` and ``G`` as the previous problem
+    gave them (a plugin that needs this problem's values evaluates the seeds, which counts); ``None`` when
+    there is no previous answer or its decision vectors have another length."""
+    if previous is None or np.shape(previous.X)[1:] != (problem.n_var,):
+        return None
+    X = np.clip(np.asarray(previous.X, dtype=float), problem.xl, problem.xu)
+    return Front(X, np.array(previous.F, dtype=float), np.array(previous.G, dtype=float))
+
+
 class MeasuredOptimizer:
     """An optimizer plugin bound to its random stream, with per-call time and evaluation counts.
 
-    Benchmark problems call ``minimize(problem)``; the plugin sees ``minimize(counted_problem, rng)``.
+    Benchmark problems call ``minimize(problem)``; the plugin sees ``minimize(counted_problem, rng)``, and
+    with ``warm_start`` (for plugins that declare it) from the second call on
+    ``minimize(counted_problem, rng, warm_start=front)``, ``front`` the previous call's (:func:`carried_front`).
     """
 
-    def __init__(self, optimizer, rng: np.random.Generator, name: str | None = None):
+    def __init__(self, optimizer, rng: np.random.Generator, name: str | None = None, warm_start: bool = False):
         self.optimizer = optimizer
         self.rng = rng
         self.name = name or type(optimizer).__name__
+        if warm_start and not supports_warm_start(optimizer):
+            raise PluginError(f"optimizer {self.name!r} does not support warm starts (no supports_warm_start = True)")
+        self.warm_start = bool(warm_start)
+        self.previous: Front | None = None  # the last call's answer, kept only with warm starts on
         self.call_seconds: list[float] = []
         self.call_evals: list[int] = []
 
     def minimize(self, problem: MOProblem) -> Front:
         counted = CountingProblem(problem, self.name)
+        seeds = carried_front(self.previous, problem)
         start = time.perf_counter()
         try:
-            front = self.optimizer.minimize(counted, self.rng)
+            if seeds is None:
+                front = self.optimizer.minimize(counted, self.rng)
+            else:
+                front = self.optimizer.minimize(counted, self.rng, warm_start=seeds)
         except Exception:
             # the refusal, not whatever a plugin made of it (a library may wrap or swallow the exception)
             if counted.over_budget is not None:
@@ -109,7 +139,10 @@ class MeasuredOptimizer:
             raise counted.over_budget
         self.call_seconds.append(time.perf_counter() - start)
         self.call_evals.append(counted.n_evals)
-        return check_front(front, problem, self.name)
+        checked = check_front(front, problem, self.name)
+        if self.warm_start:
+            self.previous = checked
+        return checked
 
     @property
     def n_calls(self) -> int:

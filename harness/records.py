@@ -24,6 +24,10 @@ if TYPE_CHECKING:
 
 RECORD_NAME = "record.json"
 REQUIRED_FIELDS = ("problem", "optimizer", "seed", "status", "metrics", "config")
+#: top-level config keys a job's config leaves out while they hold this default value, so that the jobs of
+#: configs written before the key existed keep their config hash (the archive pairs runs by it) and readers
+#: see the default where a record has no such key (:func:`config_defaults`)
+OMITTED_AT_DEFAULT: dict[str, Any] = {"warm_start": False}
 
 
 def umask() -> int:
@@ -78,6 +82,11 @@ def write_record(output_dir: Path, record: dict) -> Path:
     path = Path(output_dir) / RECORD_NAME
     atomic_write_text(path, json.dumps(_json_safe(record), indent=2, sort_keys=False) + "\n")
     return path
+
+
+def config_defaults(config: dict) -> dict:
+    """``config`` with every :data:`OMITTED_AT_DEFAULT` key it leaves out set to its default (a new dict)."""
+    return {**OMITTED_AT_DEFAULT, **config}
 
 
 def config_hash(config: dict) -> str:

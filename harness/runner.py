@@ -20,8 +20,10 @@ from omegaconf import DictConfig, OmegaConf
 from harness.api import NullProgress, declarations
 from harness.locks import describe
 from harness.checks import ConfigError
-from harness.measure import MeasuredOptimizer, PluginError
-from harness.records import atomic_write_csv, config_hash, headline_names, read_record, versions, write_record
+from harness.measure import MeasuredOptimizer, PluginError, supports_warm_start
+from harness.records import (
+    OMITTED_AT_DEFAULT, atomic_write_csv, config_hash, headline_names, read_record, versions, write_record,
+)
 from harness.schema import run_only_keys, validate_node, validate_top
 
 
@@ -41,6 +43,9 @@ def job_config(cfg: DictConfig) -> dict:
     config.pop("hydra", None)
     for key in run_only_keys():
         config.pop(key, None)
+    for key, default in OMITTED_AT_DEFAULT.items():
+        if key in config and config[key] == default:
+            del config[key]
     return config
 
 
@@ -68,7 +73,18 @@ def check_job(cfg: DictConfig, problem_name: str | None = None, optimizer_name: 
     node against its schema, each plugin's own checks by building it), before anything is written;
     :class:`ConfigError` names the key. Returns the problem and the optimizer it built."""
     validate_top(cfg)
-    return build(cfg.problem, "problem", problem_name), build(cfg.optimizer, "optimizer", optimizer_name)
+    problem, optimizer = build(cfg.problem, "problem", problem_name), build(cfg.optimizer, "optimizer", optimizer_name)
+    check_warm_start(cfg, optimizer, optimizer_name)
+    return problem, optimizer
+
+
+def check_warm_start(cfg: DictConfig, optimizer, optimizer_name: str | None = None) -> None:
+    """:class:`ConfigError` when ``warm_start=true`` is asked of an optimizer that does not declare the
+    capability (``supports_warm_start``): it would run cold under a warm label."""
+    if cfg.get("warm_start") and not supports_warm_start(optimizer):
+        name = optimizer_name or type(optimizer).__name__
+        raise ConfigError("warm_start", f"optimizer {name!r} does not support warm starts (it declares no "
+                                        f"supports_warm_start = True); run it with warm_start=false")
 
 
 def _one_line(err: BaseException) -> str:
@@ -176,8 +192,10 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
         record["declarations"] = declarations(problem)
         if optimizer is None:
             optimizer = build(cfg.optimizer, "optimizer", spec.optimizer_name)
+        check_warm_start(cfg, optimizer, spec.optimizer_name)
         problem_rng, optimizer_rng = streams(int(cfg.seed))
-        measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name)
+        measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name,
+                                     warm_start=bool(cfg.get("warm_start", False)))
         run_start, run_start_cpu = time.perf_counter(), time.process_time()
         result = problem.run(measured, problem_rng, progress or NullProgress())
         run_seconds, run_cpu = time.perf_counter() - run_start, time.process_time() - run_start_cpu

@@ -51,6 +51,9 @@ class HarnessConfig:
     problem: Any = None
     optimizer: Any = None
     seed: int = 0
+    #: hand each optimizer call of a run what the previous call returned (harness.measure.MeasuredOptimizer);
+    #: left out of the job's config while false (harness.records.OMITTED_AT_DEFAULT)
+    warm_start: bool = False
     launch_dir: str = field(default=".", metadata=RUN_ONLY)
     resume: bool = field(default=True, metadata=RUN_ONLY)
     sweep_id: str = field(default="", metadata=RUN_ONLY)

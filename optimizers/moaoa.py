@@ -53,6 +53,7 @@ from harness.api import Front, MOProblem
 from harness.budget import batch_sizes
 from harness.checks import require, require_probability
 from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights
+from optimizers.warm_start import initial_population
 
 SPANS = ("aoa", "relative")
 _EPS = np.finfo(float).eps  # MATLAB's eps, keeps the division operator finite when MOP = 0
@@ -136,14 +137,17 @@ class MOAOA:
             )
         return failures
 
-    def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+    #: the initial population takes seeds from the previous call's front (optimizers.warm_start)
+    supports_warm_start = True
+
+    def minimize(self, problem: MOProblem, rng: np.random.Generator, warm_start: Front | None = None) -> Front:
         sizes = batch_sizes(self.pop_size, self.n_iter, problem.max_evals)
         n, d, T = sizes[0], problem.n_var, len(sizes) - 1
         xl, xu = problem.xl, problem.xu
         span = self.mu * (xu - xl) + (xl if self.span == "aoa" else 0.0)  # AOA's ((UB - LB) * Mu + LB)
         leader_weights = Tables(log_weights, inverse_power_weight(self.beta))
 
-        X = xl + rng.random((n, d)) * (xu - xl)
+        X = initial_population(rng, n, xl, xu, warm_start)
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.grid_alpha, self.gamma, self.penalty)
         archive.start(X, F, G)

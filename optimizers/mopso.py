@@ -58,6 +58,7 @@ from optimizers.archive import (
     log_time_per_unit,
     log_weights,
 )
+from optimizers.warm_start import initial_population
 
 #: no grid to rebuild after a deletion (the repository's grid is rebuilt at every update)
 NO_GRID = np.zeros(0)
@@ -127,7 +128,11 @@ class MOPSO:
             return 1.0
         return (1.0 - (t - 1) / (T - 1)) ** (1.0 / self.mu)
 
-    def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+    #: the initial swarm (and so the personal bests) takes seeds from the previous call's front
+    #: (optimizers.warm_start)
+    supports_warm_start = True
+
+    def minimize(self, problem: MOProblem, rng: np.random.Generator, warm_start: Front | None = None) -> Front:
         k = kernels()
         sizes = batch_sizes(self.pop_size, self.n_iter, problem.max_evals)
         n, d, T = sizes[0], problem.n_var, len(sizes) - 1
@@ -138,7 +143,7 @@ class MOPSO:
         deletion_times = Tables(log_time_per_unit, exp_weight(self.gamma))
         steps = grid_steps(self.n_grid + 1)
 
-        X = xl + rng.random((n, d)) * width
+        X = initial_population(rng, n, xl, xu, warm_start)
         V = np.zeros((n, d))
         F, G = _evaluated(problem, X)
         v = violation(G)

@@ -57,6 +57,7 @@ from harness.api import Front, MOProblem
 from harness.budget import batch_sizes
 from harness.checks import require
 from optimizers.archive import GridArchive, Tables, inverse_power_weight, log_weights
+from optimizers.warm_start import initial_population
 
 
 class NCMOGWO:
@@ -116,13 +117,16 @@ class NCMOGWO:
         return {"more_budget": f"the front shrinks with more iterations: {cause}",
                 "spread": f"the front shrinks to under half of the true front's extent by 5500 evaluations: {cause}"}
 
-    def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+    #: the initial pack takes seeds from the previous call's front (optimizers.warm_start)
+    supports_warm_start = True
+
+    def minimize(self, problem: MOProblem, rng: np.random.Generator, warm_start: Front | None = None) -> Front:
         sizes = batch_sizes(self.pop_size, self.n_iter, problem.max_evals)
         n, d, T = sizes[0], problem.n_var, len(sizes) - 1
         xl, xu = problem.xl, problem.xu
         leader_weights = Tables(log_weights, inverse_power_weight(self.beta))
 
-        X = xl + rng.random((n, d)) * (xu - xl)
+        X = initial_population(rng, n, xl, xu, warm_start)
         F, G = problem.evaluate(X)
         archive = GridArchive(self.archive_size, self.n_grid, self.alpha, self.gamma, self.penalty)
         archive.start(X, F, G)

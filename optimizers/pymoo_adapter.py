@@ -15,7 +15,10 @@ SMS-EMOA), checked against its signature so that a misspelled one is named. What
   without one, ``n_iter`` generations after the initial population, ``pop_size * (n_iter + 1)`` evaluations
   (pymoo's ``("n_gen", n_iter + 1)``: pymoo counts the initial population as generation 1);
 - duplicate elimination (``eliminate_duplicates``, pymoo's default True): see docs/optimizers.md for what
-  it costs on the 3-variable step problem and what switching it off changes.
+  it costs on the 3-variable step problem and what switching it off changes;
+- a warm start (``warm_start=true``, :mod:`optimizers.warm_start`): the initial population handed to the
+  class as its ``sampling=`` array, drawn uniformly from the ``rng`` passed in (after the seed) with its first
+  rows replaced by seeds from the previous call's front; a cold call keeps pymoo's own sampling.
 
 The answer is pymoo's optimum of the last population (its feasible non-dominated members, or its least
 infeasible member when none is feasible; RVEA's niche representatives filtered to their non-dominated set)
@@ -39,6 +42,7 @@ import numpy as np
 from harness.api import Front, MOProblem
 from harness.checks import ConfigError, require
 from harness.dominance import constrained_nondominated_mask
+from optimizers.warm_start import initial_population
 
 
 @dataclass(frozen=True)
@@ -200,7 +204,14 @@ class PymooAlgorithm:
                     f"{cls.__name__} (its keywords: {', '.join(sorted(accepted))})",
                 )
 
-    def _build(self, problem: MOProblem):
+    def population_size(self, problem: MOProblem) -> int:
+        """The initial population's size on ``problem``: ``pop_size``, or the number of reference directions
+        for the classes whose population is theirs (MOEA/D, C-TAEA)."""
+        if ALGORITHMS[self.algorithm].pop_size:
+            return self.pop_size
+        return len(_reference_directions(problem.n_obj, self.pop_size))
+
+    def _build(self, problem: MOProblem, sampling: np.ndarray | None = None):
         spec = ALGORITHMS[self.algorithm]
         if problem.n_ieq and not spec.constraints:
             raise ConfigError(
@@ -213,14 +224,23 @@ class PymooAlgorithm:
             kwargs["pop_size"] = self.pop_size
         if spec.duplicates:
             kwargs["eliminate_duplicates"] = self.eliminate_duplicates
+        if sampling is not None:  # pymoo takes an array as the initial population itself
+            kwargs["sampling"] = sampling
         # a copy, as pymoo's own minimize makes: the classes' default operators are single objects shared by
         # every instance, and some keep state (SPEA2's survival its normalisation) from one run to the next
         return copy.deepcopy(spec.load()(**kwargs))
 
-    def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+    #: the initial population takes seeds from the previous call's front (optimizers.warm_start)
+    supports_warm_start = True
+
+    def minimize(self, problem: MOProblem, rng: np.random.Generator, warm_start: Front | None = None) -> Front:
         from pymoo.core.individual import Individual
 
-        algorithm = self._build(problem)
+        seed = int(rng.integers(2**31 - 1))
+        sampling = None
+        if warm_start is not None:
+            sampling = initial_population(rng, self.population_size(problem), problem.xl, problem.xu, warm_start)
+        algorithm = self._build(problem, sampling)
         budget = problem.max_evals
         pymoo_problem = _AsPymoo.cls()(problem)
         offspring = getattr(algorithm, "n_offsprings", None) or algorithm.pop_size
@@ -228,7 +248,7 @@ class PymooAlgorithm:
             n_gen = self.n_iter + 1
         else:  # RVEA's schedule reads the generation count: the generations the budget pays for
             n_gen = 1 + max(1, math.ceil((budget - algorithm.pop_size) / offspring))
-        algorithm.setup(pymoo_problem, termination=("n_gen", n_gen), seed=int(rng.integers(2**31 - 1)), verbose=False)
+        algorithm.setup(pymoo_problem, termination=("n_gen", n_gen), seed=seed, verbose=False)
         spent = 0
         while algorithm.has_next() if budget is None else spent < budget:
             if budget is not None and algorithm.is_initialized and hasattr(algorithm, "n_offsprings"):
