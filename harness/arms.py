@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from harness.records import flatten
+from harness.records import config_defaults, flatten
 
 #: config keys that never tell arms apart
 NOT_ARM_KEYS = ("seed",)
@@ -64,8 +64,10 @@ def arm_label(keys: tuple[str, ...] | list[str], values: tuple) -> str:
 
 
 def config_row(record: dict) -> dict:
-    """A record's flattened config (``problem.theta0``, no ``_target_``) with its problem, optimizer and seed."""
-    row = {k: v for k, v in flatten(record.get("config") or {}).items() if not k.endswith("_target_")}
+    """A record's flattened config (``problem.theta0``, no ``_target_``) with its problem, optimizer and seed;
+    a key a job's config leaves out at its default (``warm_start``) reads as that default."""
+    config = config_defaults(record.get("config") or {})
+    row = {k: v for k, v in flatten(config).items() if not k.endswith("_target_")}
     row.update(problem=record.get("problem"), optimizer=record.get("optimizer"), seed=record.get("seed"))
     return row
 

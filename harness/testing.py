@@ -54,6 +54,12 @@ paper's 100 x (10 + 1)) or five times that where convergence is judged. Threshol
 - ``no_state``: calls in between (another seed; DTLZ2, another problem size) do not change what a seed gives.
 - ``quality``: on ZDT1 (10 variables) at :data:`BUDGET`, the front's IGD is at most :data:`QUALITY_RATIO` times
   that of uniform random search spending the same number of evaluations.
+- ``warm_start``: for an optimizer that declares ``supports_warm_start = True`` (none other is called with
+  the keyword, and the check passes for it at once): handed a front as the framework hands it
+  (:func:`harness.measure.carried_front`: another seed's ZDT1 front moved into the negative box, and a front of
+  more members than a population holds), a call stays within the budget, spends at least
+  :data:`BUDGET_SPENT` of it, evaluates only points in the box and returns a valid front; the same seed and
+  front give the same answer, and the answer is not the cold call's of that seed (the seeds are used).
 
 IGD and GD are the mean forms (pymoo's and moocore's). The whole suite runs each optimizer about thirty times,
 mostly at 1100 evaluations.
@@ -69,7 +75,7 @@ import numpy as np
 from harness.api import Front, MOProblem
 from harness.budget import BudgetExceeded
 from harness.dominance import nondominated_mask
-from harness.measure import CountingProblem, PluginError, check_front
+from harness.measure import CountingProblem, PluginError, carried_front, check_front, supports_warm_start
 from harness.metrics import gd_mean, igd_mean
 from harness.standard_problems import AllInfeasible, Rebox, negative_box, standard_problem, true_front
 
@@ -112,11 +118,15 @@ def _name(optimizer) -> str:
     return type(optimizer).__name__
 
 
-def _run(optimizer, problem: MOProblem, seed: int, check: str) -> tuple[Front, _Watch]:
-    """One ``minimize`` call through the watching counter; an overspent budget fails ``check``."""
+def _run(optimizer, problem: MOProblem, seed: int, check: str, warm_start: Front | None = None) -> tuple[Front, _Watch]:
+    """One ``minimize`` call through the watching counter (``warm_start``: handed that front); an overspent
+    budget fails ``check``."""
     watched = _Watch(problem, _name(optimizer))
     try:
-        front = optimizer.minimize(watched, np.random.default_rng(seed))
+        if warm_start is None:
+            front = optimizer.minimize(watched, np.random.default_rng(seed))
+        else:
+            front = optimizer.minimize(watched, np.random.default_rng(seed), warm_start=warm_start)
     except BudgetExceeded as err:
         raise AssertionError(f"[{check}] {err}") from None
     if watched.over_budget is not None:  # refused, and the plugin caught the refusal
@@ -347,6 +357,38 @@ def check_quality(optimizer) -> dict:
     return {"n_evals": float(n_evals), "igd_zdt1": obtained, "igd_random_search": random}
 
 
+def check_warm_start(optimizer) -> dict:
+    if not supports_warm_start(optimizer):
+        return {}
+    name = _name(optimizer)
+    zdt1, moved = _zdt(), _negative_zdt1()
+    previous, _ = _run(optimizer, zdt1, SEEDS[1], "warm_start")
+    rng = np.random.default_rng([SEEDS[1], 104729])
+    many = rng.random((3 * BUDGET // 10, zdt1.n_var))  # more members than a population of 100 holds
+    crowd = Front(many, *zdt1.evaluate(many))
+    cold, _ = _run(optimizer, zdt1, SEEDS[0], "warm_start")
+    measured = {}
+    for label, problem, given in (("ZDT1 seeded with another seed's front", zdt1, carried_front(previous, zdt1)),
+                                  ("the negative box seeded with ZDT1's front", moved, carried_front(previous, moved)),
+                                  (f"ZDT1 seeded with {len(crowd)} points", zdt1, carried_front(crowd, zdt1))):
+        front, watched = _run(optimizer, problem, SEEDS[0], "warm_start", warm_start=given)
+        _valid_front(front, problem, name, "warm_start", label)
+        if watched.n_outside:
+            raise AssertionError(f"[warm_start] on {label}: {name} evaluated {watched.n_outside} of "
+                                 f"{watched.n_evals} points outside the bounds")
+        if watched.n_evals < BUDGET_SPENT * BUDGET:
+            raise AssertionError(f"[warm_start] on {label}: {name} spent {watched.n_evals} of a budget of {BUDGET} "
+                                 f"evaluations (at least {BUDGET_SPENT:.0%} expected)")
+        again, _ = _run(optimizer, problem, SEEDS[0], "warm_start", warm_start=given)
+        if not _same(front, again):
+            raise AssertionError(f"[warm_start] on {label}: {name} gave different fronts for the same seed and front")
+        if problem is zdt1 and _same(front, cold):
+            raise AssertionError(f"[warm_start] on {label}: {name} declares supports_warm_start but its answer is "
+                                 "the cold call's of the same seed: the front handed in is not used")
+        measured.setdefault("warm_evals", float(watched.n_evals))
+    return measured
+
+
 @dataclass(frozen=True)
 class Check:
     """One conformance check: ``check(optimizer)`` raises ``AssertionError`` or returns what it measured."""
@@ -377,6 +419,7 @@ CHECKS: tuple[Check, ...] = tuple(
         ("determinism", check_determinism),
         ("no_state", check_no_state),
         ("quality", check_quality),
+        ("warm_start", check_warm_start),
     )
 )
 CHECK_NAMES = tuple(check.name for check in CHECKS)

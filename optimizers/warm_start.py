@@ -47,6 +47,7 @@ def initial_population(
     replaced by :func:`warm_seeds` of ``warm_start`` when it is given (clipped into the box)."""
     X = xl + rng.random((n, len(xl))) * (xu - xl)
     if warm_start is not None:
-        seeds = np.clip(warm_seeds(warm_start, n), xl, xu)
+        inside = Front(np.clip(np.asarray(warm_start.X, dtype=float), xl, xu), warm_start.F, warm_start.G)
+        seeds = warm_seeds(inside, n)
         X[: len(seeds)] = seeds
     return X

@@ -16,6 +16,8 @@ def run_cli(*args: str, cwd: Path, module: str = "harness", env: dict | None = N
     """``python -m <module> args...`` in ``cwd``; returns the CompletedProcess (text output)."""
     full_env = {**os.environ, "HYDRA_FULL_ERROR": "", **(env or {})}
     full_env.pop("HYDRA_FULL_ERROR")
+    # this checkout's packages first, whichever checkout the environment has installed
+    full_env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), full_env.get("PYTHONPATH")]))
     return subprocess.run(
         [sys.executable, "-m", module, *args], cwd=cwd, env=full_env, capture_output=True, text=True, timeout=timeout
     )
