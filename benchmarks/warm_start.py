@@ -16,6 +16,10 @@ Each sweep is the command line's multirun (``python -m harness ... -m``, resumab
 - ``comparison``: ``--by [problem] warm_start optimizer --control ncmogwo``, the paper's comparison (every arm
   against NCMOGWOA) within the cold arms and within the warm arms, so that a change of ranking shows.
 
+The bearing-only sweep's cold runs are also matched with the archived Table 5 runs (``results/archive``,
+part ``default/table5``) by config hash and seed: with the switch off they must be the archived runs, every
+metric equal.
+
 Run from the repository root (docs/warm_start.md has the figures)::
 
     python benchmarks/warm_start.py                     # 10 DF seeds, 10 bearing-only seeds
@@ -54,7 +58,31 @@ def sweeps(args) -> dict[str, tuple[list[str], list[str], tuple[str, ...]]]:
           *warm, f"seed=range({args.df_seeds})"]
     bearing = ["+experiment=table5", "-m", f"optimizer={','.join(BEARING_OPTIMIZERS)}", *warm,
                f"seed=range({args.seeds})", "report.reference=null"]
-    return {"df": (df, ["problem"], DF_METRICS), "bearing": (bearing, [], BEARING_METRICS)}
+    return {"df": (df, ["problem.name"], DF_METRICS), "bearing": (bearing, [], BEARING_METRICS)}
+
+
+def against_archive(folder: Path, part: str = "default/table5") -> bool:
+    """Print how the cold runs in ``folder`` compare with the archived runs of the same config hash and seed;
+    whether every one that the archive holds has every metric equal (and at least one is held)."""
+    sys.path.insert(0, str(REPO))
+    from harness.records import read_records
+    from harness.results import load
+
+    archived = {(r["config_hash"], int(r["seed"])): r for r in load(part, quiet=True).records}
+    cold = [r for r in read_records(folder) if r.get("status") == "ok" and not r["config"].get("warm_start")]
+    held = [(r, archived[(r["config_hash"], int(r["seed"]))]) for r in cold
+            if (r["config_hash"], int(r["seed"])) in archived]
+    differ = [f"{r['optimizer']} seed {r['seed']}: {name}" for r, a in held for name, value in r["metrics"].items()
+              if name in a["metrics"] and not _same_number(value, a["metrics"][name])]
+    print(f"cold runs against the archive's {part}: {len(held)} of {len(cold)} held there (same config hash and "
+          f"seed), {len(differ)} metric values differ" + "".join(f"\n  {line}" for line in differ[:20]))
+    return bool(held) and not differ
+
+
+def _same_number(a, b) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    return a == b or (a != a and b != b)
 
 
 def main(argv=None) -> int:
@@ -79,6 +107,8 @@ def main(argv=None) -> int:
                                   ("comparison", [*strata, "warm_start", "optimizer"], "ncmogwo")):
             failed |= harness(str(folder), "--by", *by, "--control", control, "--metrics", *metrics,
                               "--out", str(folder / view), module="harness.report") != 0
+        if name == "bearing":
+            failed |= not against_archive(folder)
     return int(failed)
 
 

@@ -21,6 +21,7 @@ GROUPS = (
 
 OVERRIDES = (
     ("seed=3", "one integer, split into the problem's and the optimizer's random streams"),
+    ("warm_start=true", "each optimizer call of a closed loop seeded with the previous call's front (docs/warm_start.md)"),
     ("optimizer.pop_size=50", "any key of the chosen plugin (a misspelled one is named, with the valid keys)"),
     ("problem.theta0=60", "the same for the problem"),
     ("-m 'seed=range(10)'", "a sweep: one job per value; -m may stand anywhere on the line"),

@@ -22,6 +22,9 @@ Cost: ``pop_size * (n_iter + 1)`` evaluations, one ``evaluate`` call per iterati
 budget (``problem.max_evals``) it is spent exactly and ``n_iter`` is not used: as many iterations as it pays
 for, the last batch truncated (:func:`harness.budget.batch_sizes`), with ``T`` that number of iterations.
 
+Warm start (``warm_start=true``, our addition, not the paper's): the initial population takes up to half its
+size in seeds from the previous call's front (:mod:`optimizers.warm_start`), evaluated within the same budget.
+
 Readings and places where the code was followed over the prose:
 
 - The span ``s = mu (ub - lb) + lb`` is AOA's released code (``(UB-LB)*Mu+LB``), kept as the default

@@ -24,6 +24,10 @@ budget would pay for without mutation (:func:`harness.budget.batch_sizes`; 10 at
 and the loop stops when the budget is spent, the last swarm or mutant batch truncated to what is left. At
 1100 and the defaults that is about 8.6 iterations: the mutants of the first iterations take the rest.
 
+Warm start (``warm_start=true``, our addition, not the paper's): the initial swarm (and so the first personal
+bests) takes up to half its size in seeds from the previous call's front (:mod:`optimizers.warm_start`),
+evaluated within the same budget.
+
 Readings and places where the Yarpiz code was followed, or was not:
 
 - The repository takes the swarm's *current* non-dominated particles. The Yarpiz loop adds

@@ -17,6 +17,9 @@ one ``evaluate`` call per iteration. When the task sets a budget (``problem.max_
 exactly and ``n_iter`` is not used: as many iterations as the budget pays for, the last pack truncated
 to what is left (:func:`harness.budget.batch_sizes`), with ``T`` that number of iterations.
 
+Warm start (``warm_start=true``, our addition, not the paper's): the initial pack takes up to half its
+size in seeds from the previous call's front (:mod:`optimizers.warm_start`), evaluated within the same budget.
+
 Where the MOGWO v1.0 reference code (``MOGWO.m`` and its helpers) and the prose differ, the code is
 followed:
 
