@@ -42,6 +42,8 @@ Readings:
 - Table 4's common "iteration time 10" is SLSQP's iteration limit per subproblem (``n_iter``);
   ``n_points = 50`` subproblems, one per slot of Table 4's archive of 50. A gradient method has no
   population, so ``pop_size`` has no counterpart.
+- Warm start (``warm_start=true``, our addition): up to half the start points are the previous call's front
+  (:mod:`optimizers.warm_start`), so the anchors and subproblems start from last step's answers.
 - The search runs in the unit box (``x = xl + u (xu - xl)``) so that the difference step ``fd_step`` and
   SLSQP's steps are relative to each variable's range; points are clipped to the box before evaluation.
 """
@@ -55,6 +57,7 @@ import numpy as np
 from harness.api import Front, MOProblem, violation
 from harness.checks import require
 from optimizers.archive import constrained_archive_mask
+from optimizers.warm_start import warm_seeds
 
 SCALARIZATIONS = ("epsilon", "weighted_sum")
 
@@ -223,11 +226,18 @@ class SQP:
             return ev.values[ev.last_value] if ev.last_value is not None else None
         return ev.at(result.x)
 
-    def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+    #: the first start points are the previous call's front (optimizers.warm_start)
+    supports_warm_start = True
+
+    def minimize(self, problem: MOProblem, rng: np.random.Generator, warm_start: Front | None = None) -> Front:
         m = problem.n_obj
         n_runs = max(self.n_points, m)
         ev = _Evaluations(problem, self.fd_step)
         starts = rng.random((n_runs, problem.n_var))
+        if warm_start is not None:  # the seeds in the unit box the search runs in
+            width = problem.xu - problem.xl
+            seeds = warm_seeds(Front(np.clip(warm_start.X, problem.xl, problem.xu), warm_start.F, warm_start.G), n_runs)
+            starts[: len(seeds)] = np.divide(seeds - problem.xl, width, out=np.zeros_like(seeds), where=width > 0)
         if ev.left is not None and ev.left <= n_runs:  # the budget pays for the start points at most
             return _front(*ev.evaluate(starts[: ev.left]))
         _, F0, G0 = ev.evaluate(starts)

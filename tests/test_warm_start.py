@@ -4,6 +4,8 @@ it, they spend the task's budget, and the same seed gives the same run."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -20,9 +22,9 @@ from harness.standard_problems import standard_problem
 from harness.testing import CHECK_NAMES, check_warm_start
 from optimizers.mopso import MOPSO
 from optimizers.ncmogwo import NCMOGWO
-from optimizers.sqp import SQP
 from optimizers.warm_start import WARM_SHARE, initial_population, warm_seeds
 
+FAKES = Path(__file__).resolve().parent / "fake_plugins"
 # computed on the main branch before warm starts existed (harness.run with these arguments)
 MAIN_DEFAULT_HASH = "35b88a0db6fb538c"
 MAIN_DF2_HASH = "bdd25f9336ba622d"
@@ -87,12 +89,14 @@ def test_on_the_bearing_only_loop_runs_in_budget(tmp_path):
     assert run.metrics["evals_per_call"] == 1100 and run.metrics["n_optimizer_calls"] == 20
 
 
-def test_asking_an_optimizer_without_the_capability_is_one_line_before_anything_is_written(cli):
-    out = cli("optimizer=sqp", "warm_start=true", "problem.duration=1")
+@pytest.mark.parametrize("multirun", [(), ("-m", "seed=0,1")])
+def test_asking_an_optimizer_without_the_capability_is_one_line_before_anything_is_written(cli, multirun):
+    out = cli("--config-dir", str(FAKES / "conf"), "problem=zdt1", "optimizer=slow", "warm_start=true", *multirun,
+              env={"PYTHONPATH": str(FAKES)})
     assert out.returncode == 2
-    assert out.stderr == ("error: warm_start: optimizer 'sqp' does not support warm starts (it declares no "
+    assert out.stderr == ("error: warm_start: optimizer 'slow' does not support warm starts (it declares no "
                           "supports_warm_start = True); run it with warm_start=false\n"), out.stderr
-    assert not (cli.cwd / "results").exists()
+    assert not (cli.cwd / "results").exists() and not (cli.cwd / "multirun").exists()
 
 
 def test_a_value_that_is_not_a_bool_is_refused(cli):
@@ -210,7 +214,7 @@ class SeedsOnTop:
 
 def test_the_conformance_check_catches_a_capability_that_is_not_used_or_overspends():
     assert "warm_start" in CHECK_NAMES
-    assert check_warm_start(SQP()) == {}  # no capability: nothing to check
+    assert check_warm_start(Plain()) == {}  # no capability: nothing to check
     assert check_warm_start(MOPSO())["warm_evals"] == 1100
     with pytest.raises(AssertionError, match=r"\[warm_start\].*not used"):
         check_warm_start(IgnoresSeeds())
