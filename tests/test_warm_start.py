@@ -83,10 +83,11 @@ def test_on_the_df_loop_is_seeded_reproducible_and_in_budget(tmp_path):
     assert first_warm == first_cold  # the first call has nothing to carry: it is the cold call
 
 
-def test_on_the_bearing_only_loop_runs_in_budget(tmp_path):
-    run = harness.run("mopso", seed=0, out=tmp_path / "w", overrides=["problem.duration=2", "warm_start=true"])
+@pytest.mark.parametrize("optimizer", ["ncmogwo", "mopso", "moaoa", "sqp", "nsga2"])
+def test_on_the_bearing_only_loop_every_bundled_arm_runs_in_budget(tmp_path, optimizer):
+    run = harness.run(optimizer, seed=0, out=tmp_path / "w", overrides=["problem.duration=0.5", "warm_start=true"])
     assert run.status == "ok", run.error
-    assert run.metrics["evals_per_call"] == 1100 and run.metrics["n_optimizer_calls"] == 20
+    assert run.metrics["evals_per_call"] == 1100 and run.metrics["n_optimizer_calls"] == 5
 
 
 @pytest.mark.parametrize("multirun", [(), ("-m", "seed=0,1")])
