@@ -12,12 +12,18 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 
 
+def checkout_env(env: dict | None = None) -> dict:
+    """This process's environment with ``env`` on top, this checkout's packages first on ``PYTHONPATH``
+    (whichever checkout the environment has installed), for a ``python -m`` subprocess."""
+    full_env = {**os.environ, **(env or {})}
+    full_env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), full_env.get("PYTHONPATH")]))
+    return full_env
+
+
 def run_cli(*args: str, cwd: Path, module: str = "harness", env: dict | None = None, timeout: float = 600):
     """``python -m <module> args...`` in ``cwd``; returns the CompletedProcess (text output)."""
-    full_env = {**os.environ, "HYDRA_FULL_ERROR": "", **(env or {})}
+    full_env = checkout_env({"HYDRA_FULL_ERROR": "", **(env or {})})
     full_env.pop("HYDRA_FULL_ERROR")
-    # this checkout's packages first, whichever checkout the environment has installed
-    full_env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), full_env.get("PYTHONPATH")]))
     return subprocess.run(
         [sys.executable, "-m", module, *args], cwd=cwd, env=full_env, capture_output=True, text=True, timeout=timeout
     )

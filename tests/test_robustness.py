@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import checkout_env
+
 FAKES = Path(__file__).resolve().parent / "fake_plugins"
 FAKE_ARGS = ("--config-dir", str(FAKES / "conf"), "problem=zdt1")
 FAKE_ENV = {"PYTHONPATH": str(FAKES)}
@@ -81,7 +83,7 @@ def test_rerun_reruns_a_job_whose_config_changed_in_place(cli):
 
 def test_ctrl_c_leaves_only_complete_records_and_the_rerun_finishes(tmp_path):
     command = [sys.executable, "-m", "harness", *FAKE_ARGS, "optimizer=slow", "-m", "seed=range(8)", "hydra.sweep.dir=s"]
-    env = {**os.environ, **FAKE_ENV}
+    env = checkout_env(FAKE_ENV)
     process = subprocess.Popen(command, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
     while time.time() < deadline and len(list(tmp_path.glob("s/*/record.json"))) < 2:

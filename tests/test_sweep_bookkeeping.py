@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from harness import locks
+from tests.conftest import checkout_env
 
 FAKES = Path(__file__).resolve().parent / "fake_plugins"
 FAKE = ("--config-dir", str(FAKES / "conf"), "problem=zdt1")
@@ -65,7 +66,7 @@ def test_terminal_table_at_the_end_of_a_sweep_and_in_the_report(cli):
 
 def _sweep(tmp_path: Path, *args: str) -> subprocess.Popen:
     command = [sys.executable, "-m", "harness", *FAKE, "optimizer=slow", *args]
-    env = {**os.environ, **FAKE_ENV}
+    env = checkout_env(FAKE_ENV)
     return subprocess.Popen(command, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
