@@ -24,6 +24,10 @@ budget would pay for without mutation (:func:`harness.budget.batch_sizes`; 10 at
 and the loop stops when the budget is spent, the last swarm or mutant batch truncated to what is left. At
 1100 and the defaults that is about 8.6 iterations: the mutants of the first iterations take the rest.
 
+Warm start (``warm_start=true``, our addition, not the paper's): the initial swarm (and so the first personal
+bests) takes up to half its size in seeds from the previous call's front (:mod:`optimizers.warm_start`),
+evaluated within the same budget.
+
 Readings and places where the Yarpiz code was followed, or was not:
 
 - The repository takes the swarm's *current* non-dominated particles. The Yarpiz loop adds
@@ -58,6 +62,7 @@ from optimizers.archive import (
     log_time_per_unit,
     log_weights,
 )
+from optimizers.warm_start import initial_population
 
 #: no grid to rebuild after a deletion (the repository's grid is rebuilt at every update)
 NO_GRID = np.zeros(0)
@@ -127,7 +132,11 @@ class MOPSO:
             return 1.0
         return (1.0 - (t - 1) / (T - 1)) ** (1.0 / self.mu)
 
-    def minimize(self, problem: MOProblem, rng: np.random.Generator) -> Front:
+    #: the initial swarm (and so the personal bests) takes seeds from the previous call's front
+    #: (optimizers.warm_start)
+    supports_warm_start = True
+
+    def minimize(self, problem: MOProblem, rng: np.random.Generator, warm_start: Front | None = None) -> Front:
         from optimizers import mopso_kernels as moves  # numba, loaded on the first call
 
         k = kernels()
@@ -140,7 +149,7 @@ class MOPSO:
         deletion_times = Tables(log_time_per_unit, exp_weight(self.gamma))
         steps = grid_steps(self.n_grid + 1)
 
-        X = xl + rng.random((n, d)) * width
+        X = initial_population(rng, n, xl, xu, warm_start)
         V = np.zeros((n, d))
         F, G = _evaluated(problem, X)
         v = violation(G)
