@@ -14,6 +14,7 @@ resume: true       # in a multirun, skip jobs whose ok record with the same conf
 sweep_id: ""       # which sweep a job belongs to (its counts and failures); python -m harness sets it per command
 progress: true     # progress bar for a single run on a terminal
 plot: true         # draw a single run's figures when it has a trace
+anytime: true      # score every optimizer call's anytime quality where its problem has a reference front
 report:            # the end-of-sweep tables (python -m harness.report does the same on demand)
   by: [problem, optimizer]
   metrics: null    # null: the headline metrics the problem declares (every metric if none)

@@ -88,6 +88,12 @@ class MOProblem(abc.ABC):
     def evaluate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Objectives ``F (n, n_obj)`` and constraints ``G (n, n_ieq)`` of ``X (n, n_var)``."""
 
+    def reference_front(self) -> np.ndarray | None:
+        """Objectives ``(m, n_obj)`` of this call's reference Pareto front, or ``None`` (the default): no
+        reference this call. The framework asks for it after the call, to score the call's anytime quality
+        (:mod:`harness.anytime`); the plugin's view of the problem declares none."""
+        return None
+
 
 @dataclass
 class Front:

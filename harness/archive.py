@@ -412,7 +412,9 @@ def _write(archive: Path, plan: dict) -> None:
     part_dir.mkdir(parents=True, exist_ok=True)
     info = plan["info"] or {"format": FORMAT, "name": plan["name"], "arms": {}, "batches": []}
     batch = f"{len(info['batches']):04d}"
-    spec = archive_spec(new[-1])
+    spec = {}  # the tables any of the new runs declares (a run that scored no anytime call has no anytime table)
+    for record in new:
+        spec.update({table: columns for table, columns in archive_spec(record).items() if table not in spec})
     tables = []
     _write_parquet(_runs_table(new), part_dir / f"{batch}.runs.parquet")
     for table, columns in spec.items():

@@ -41,6 +41,8 @@ class CountingProblem(MOProblem):
         self.plugin = plugin
         self.n_evals = 0
         self.over_budget: OverBudget | None = None
+        #: where the evaluated rows go for the call's anytime quality (harness.anytime.CallLog); None: nowhere
+        self.log = None
 
     def evaluate(self, X):
         X = np.asarray(X, dtype=float)
@@ -53,7 +55,10 @@ class CountingProblem(MOProblem):
             )
             raise self.over_budget
         self.n_evals += len(X)
-        return self.inner.evaluate(X)
+        F, G = self.inner.evaluate(X)
+        if self.log is not None:
+            self.log.append(F, G)
+        return F, G
 
     def __getattr__(self, name):
         # problem-specific attributes (for example a reference front) stay reachable through the wrapper
@@ -88,15 +93,19 @@ class MeasuredOptimizer:
     Benchmark problems call ``minimize(problem)``; the plugin sees ``minimize(counted_problem, rng)``.
     """
 
-    def __init__(self, optimizer, rng: np.random.Generator, name: str | None = None):
+    def __init__(self, optimizer, rng: np.random.Generator, name: str | None = None, anytime=None):
         self.optimizer = optimizer
         self.rng = rng
         self.name = name or type(optimizer).__name__
+        #: a harness.anytime.AnytimeRecorder that keeps every call's evaluated rows; None: no anytime quality
+        self.anytime = anytime
         self.call_seconds: list[float] = []
         self.call_evals: list[int] = []
 
     def minimize(self, problem: MOProblem) -> Front:
         counted = CountingProblem(problem, self.name)
+        if self.anytime is not None:
+            counted.log = self.anytime.begin(problem)
         start = time.perf_counter()
         try:
             front = self.optimizer.minimize(counted, self.rng)
@@ -109,6 +118,8 @@ class MeasuredOptimizer:
             raise counted.over_budget
         self.call_seconds.append(time.perf_counter() - start)
         self.call_evals.append(counted.n_evals)
+        if self.anytime is not None:
+            self.anytime.end(counted.n_evals)
         return check_front(front, problem, self.name)
 
     @property

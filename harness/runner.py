@@ -17,6 +17,8 @@ from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
+from harness import anytime
+from harness.anytime import AnytimeRecorder
 from harness.api import NullProgress, declarations
 from harness.locks import describe
 from harness.checks import ConfigError
@@ -177,16 +179,22 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
         if optimizer is None:
             optimizer = build(cfg.optimizer, "optimizer", spec.optimizer_name)
         problem_rng, optimizer_rng = streams(int(cfg.seed))
-        measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name)
+        recorder = AnytimeRecorder() if cfg.get("anytime", True) else None
+        measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name, anytime=recorder)
         run_start, run_start_cpu = time.perf_counter(), time.process_time()
         result = problem.run(measured, problem_rng, progress or NullProgress())
+        anytime_metrics, anytime_table = recorder.summary() if recorder is not None else ({}, None)
         run_seconds, run_cpu = time.perf_counter() - run_start, time.process_time() - run_start_cpu
         if result.trace is not None:
             atomic_write_csv(spec.output_dir / "trace.csv", result.trace)
         for name, table in result.tables.items():
             atomic_write_csv(spec.output_dir / f"{name}.csv", table)
-        record["metrics"] = {**measured.metrics(), **result.metrics}
-        record["timings"] = {**_timings(measured, result.timings, run_seconds), "run_cpu_s": run_cpu}
+        if anytime_table is not None:
+            atomic_write_csv(spec.output_dir / f"{anytime.TABLE}.csv", anytime_table)
+            record["declarations"] = anytime.declare(record["declarations"])
+        record["metrics"] = {**measured.metrics(), **result.metrics, **anytime_metrics}
+        phases = {**result.timings, **({"anytime_s": recorder.seconds} if recorder is not None else {})}
+        record["timings"] = {**_timings(measured, phases, run_seconds), "run_cpu_s": run_cpu}
         record["status"] = "ok"
     except (ConfigError, PluginError) as err:
         record["error"] = str(err)

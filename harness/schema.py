@@ -56,6 +56,7 @@ class HarnessConfig:
     sweep_id: str = field(default="", metadata=RUN_ONLY)
     progress: bool = field(default=True, metadata=RUN_ONLY)
     plot: bool = field(default=True, metadata=RUN_ONLY)
+    anytime: bool = field(default=True, metadata=RUN_ONLY)
     report: ReportConfig = field(default_factory=ReportConfig, metadata=RUN_ONLY)
 
 

@@ -29,12 +29,17 @@ PROBLEMS = {
 class PymooProblem(MOProblem):
     """A pymoo problem seen through the harness contract (``max_evals``: the task's budget per call)."""
 
-    def __init__(self, pymoo_problem, max_evals: int | None = None):
+    def __init__(self, pymoo_problem, max_evals: int | None = None, front: np.ndarray | None = None):
         self.pymoo_problem = pymoo_problem
         super().__init__(
             pymoo_problem.n_var, pymoo_problem.n_obj, pymoo_problem.n_ieq_constr, pymoo_problem.xl, pymoo_problem.xu,
             max_evals,
         )
+        #: the reference front's objectives (``reference_front``); None: none known
+        self.front = front
+
+    def reference_front(self) -> np.ndarray | None:
+        return self.front
 
     def evaluate(self, X):
         F, G = self.pymoo_problem.evaluate(np.atleast_2d(X), return_values_of=["F", "G"])

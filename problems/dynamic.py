@@ -230,14 +230,22 @@ def true_front(name: str, t: float, n_var: int = 10, n_points: int = 1000) -> np
 class Environment(MOProblem):
     """DF ``name`` frozen at time ``t``: what one optimizer call minimises."""
 
-    def __init__(self, name: str, n_var: int, t: float, max_evals: int | None = None):
+    def __init__(self, name: str, n_var: int, t: float, max_evals: int | None = None, n_front_points: int = 1000):
         xl, xu = bounds(name, n_var)
         super().__init__(n_var, N_OBJ[name], 0, xl, xu, max_evals)
         self.name, self.t = name, float(t)
+        self.n_front_points = int(n_front_points)
+        self._front = None
 
     def evaluate(self, X):
         F = objectives(self.name, X, self.t)
         return F, np.zeros((len(F), 0))
+
+    def reference_front(self) -> np.ndarray:
+        """This environment's true front (:func:`true_front`), computed once."""
+        if self._front is None:
+            self._front = true_front(self.name, self.t, self.n_var, self.n_front_points)
+        return self._front
 
 
 # -------------------------------------------------------------------------------------------- the loop
@@ -310,7 +318,7 @@ class DynamicProblem:
         return [time_of_call(c, self.n_t, self.t0_calls) for c in range(1, self.n_calls + 1)]
 
     def environment(self, t: float) -> Environment:
-        return Environment(self.name, self.n_var, t, self.max_evals)
+        return Environment(self.name, self.n_var, t, self.max_evals, self.n_front_points)
 
     def true_front(self, t: float) -> np.ndarray:
         return true_front(self.name, t, self.n_var, self.n_front_points)
@@ -326,8 +334,9 @@ class DynamicProblem:
         progress.start(len(times))
         try:
             for index, t in enumerate(times):
-                front = optimizer.minimize(self.environment(t))
-                reference = self.true_front(t)
+                environment = self.environment(t)
+                front = optimizer.minimize(environment)
+                reference = environment.reference_front()
                 quality = front_quality(front.F, reference)
                 row = {"call": index + 1, "t": t, "igd": igd_mean(front.F, reference), "igd_plus": quality["igd_plus"],
                        "hv": quality["hv"], "hv_ratio": quality["hv_ratio"], "n_front": len(front)}

@@ -352,6 +352,7 @@ class PymooSuiteProblem(ValidationProblem):
         self.name = name
         self.problem = PymooProblem(build(name, kwargs), max_evals)
         self.reference_front, self.front_source = reference_front(name, kwargs, n_front_points)
+        self.problem.front = self.reference_front
 
     @classmethod
     def config_keys(cls, config: dict) -> list[str]:

@@ -52,6 +52,7 @@ class ValidationProblem:
         self.name = name
         self.problem = standard_problem(name, n_var, max_evals=max_evals, **({"n_obj": n_obj} if n_obj else {}))
         self.reference_front = true_front(name, n_front_points, self.problem)
+        self.problem.front = self.reference_front
 
     def run(self, optimizer, rng: np.random.Generator, progress=NullProgress()) -> RunResult:
         front = optimizer.minimize(self.problem)

@@ -392,7 +392,7 @@ class Episode:
                 z = float(measure_bearing(self.x, self.y, *self.problem.target, self.problem.bias, self.noise[k]))
                 prior = self.ekf.x.copy()
                 self.estimate(z, prior)
-                decision = self.plan(z, prior)
+                decision = self.plan(k, z, prior)
                 if self.grid is not None and self.problem.is_front_step(k):
                     self.score_fronts(k, decision)
                 self.record(k, z, decision)
@@ -412,12 +412,15 @@ class Episode:
         self.bound.step(*p.target, self.x, self.y)
         self.seconds["ekf_s"] += time.perf_counter() - tick
 
-    def plan(self, z: float, prior: np.ndarray) -> Decision:
-        """The planner's geometry from ``z`` and the prior estimate, the step problem, the optimizer's front
-        re-evaluated on it, and the choice of the control."""
+    def plan(self, k: int, z: float, prior: np.ndarray) -> Decision:
+        """The planner's geometry from ``z`` and the prior estimate, the step problem (carrying the reference
+        grid at a step ``k`` whose front is scored), the optimizer's front re-evaluated on it, and the choice of
+        the control."""
         p = self.problem
         tx, ty, planner_range = p.planner_point(self.x, self.y, z, prior)
         problem = StepProblem(p.settings, self.x, self.y, self.theta, tx, ty)
+        if self.grid is not None and p.is_front_step(k):
+            problem.front_grid = self.grid
         front = self.optimizer.minimize(problem)
         F, G = problem.evaluate(front.X)
         choice = choose(F, G, planner_range, p.r_switch, p.selection, p.topsis)
@@ -427,7 +430,7 @@ class Episode:
         """The reference front of the step and the scores of the optimizer's feasible non-dominated set."""
         tick = time.perf_counter()
         p, choice = self.problem, decision.choice
-        reference = self.grid.front(decision.problem)
+        reference = decision.problem.reference()
         obtained_X, obtained = decision.X[choice.candidates], decision.F[choice.candidates]
         if choice.feasible and len(reference):
             scores = score_front(obtained, reference.F)

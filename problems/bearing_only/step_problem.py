@@ -144,6 +144,22 @@ class StepProblem(MOProblem):
             s.r_safe, s.dt, s.horizon, s.integrator_code,
         )
 
+    #: the reference-front grid of a step whose front is scored (set by the episode); None: no reference
+    front_grid = None
+    _front = None
+
+    def reference(self):
+        """The reference front of this step (:mod:`.reference_front`, a ``Front``), computed once, or ``None``
+        when the episode scores no front at this step."""
+        if self._front is None and self.front_grid is not None:
+            self._front = self.front_grid.front(self)
+        return self._front
+
+    def reference_front(self) -> np.ndarray | None:
+        """The reference front's objectives (the framework's anytime quality), ``None`` at a step not scored."""
+        front = self.reference()
+        return None if front is None else front.F
+
     def margin(self, turn_rate: float, delta: float) -> float:
         """CBF margin (>= 0 feasible) of a control in this problem's (the planner's) geometry."""
         return float(cbf_margin(self.separation, turn_rate, delta))

@@ -1,0 +1,215 @@
+"""Anytime quality of every optimizer call: how good the points evaluated so far are, at checkpoints of the
+call's budget (docs/anytime.md).
+
+Inside the measuring boundary (:mod:`harness.measure`) a :class:`CallLog` keeps the ``F``/``G`` rows of every
+batch a call evaluates (array appends, no per-point objects). After the call, for a call whose problem declares
+a reference front (:meth:`harness.api.MOProblem.reference_front`, ``None``: no reference this call), the
+feasible non-dominated set of the first ``c`` rows is scored at each checkpoint ``c`` (fractions
+:data:`FRACTIONS` of the call's budget ``max_evals``, or of the evaluations it made when it has no budget):
+
+- ``hv``: the hypervolume of that set on objectives normalised by the reference front (ideal 0, nadir 1),
+  reference point ``1 + HV_MARGIN`` in each objective, over the reference front's own (the ``hv_ratio`` of
+  :func:`harness.metrics.front_quality`); 0 when no point is feasible or inside the box;
+- ``igd_plus``: IGD+ (moocore) of that set against the reference front on the same normalised objectives; a
+  checkpoint with no feasible point counts as the set ``{reference point}`` (finite, and worse than any
+  feasible set inside the box).
+
+Scoring waits for the next call (or the end of the run) so that a problem computes its reference front where
+it always did (after the call, for its own metrics) and the framework reuses it, computing none of its own.
+
+Per run the framework keeps the quantiles over the scored calls at each checkpoint (the ``anytime`` run table,
+:data:`TABLE_COLUMNS`) and the run's metrics :data:`ANYTIME_METRICS`: the calls scored and the normalised
+areas under the HV and IGD+ curves over the budget (each call's trapezoid area over the checkpoints divided by
+their span, averaged over the calls).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict
+
+import numpy as np
+
+from harness.api import ArchiveColumn, MetricInfo, violation
+
+#: checkpoints as fractions of a call's budget
+FRACTIONS = tuple(round(0.1 * i, 1) for i in range(1, 11))
+#: the hypervolume's reference point, ``1 + HV_MARGIN`` in each objective normalised by the reference front
+HV_MARGIN = 0.1
+#: the name of the per-run table (``anytime.csv`` beside the record)
+TABLE = "anytime"
+QUANTILES = {"q25": 0.25, "median": 0.5, "q75": 0.75}
+INDICATORS = ("hv", "igd_plus")
+TABLE_COLUMNS = (
+    "fraction", "evals", "calls", "feasible",
+    *(f"{indicator}_{stat}" for indicator in INDICATORS for stat in (*QUANTILES, "mean")),
+)
+#: how the archive keeps the table (harness.archive): single precision, which the curves' figures never see
+ARCHIVE_COLUMNS = {
+    "fraction": ArchiveColumn("float64"), "evals": ArchiveColumn("float32"), "calls": ArchiveColumn("int32"),
+    "feasible": ArchiveColumn("float32"), **{c: ArchiveColumn("float32") for c in TABLE_COLUMNS[4:]},
+}
+
+#: metrics the runner adds to a run that scored any call (framework metrics, beside harness.api's)
+ANYTIME_METRICS: dict[str, MetricInfo] = {
+    "anytime_calls": MetricInfo(None, "calls", label="anytime calls",
+                                description="optimizer calls with a reference front, scored at every checkpoint"),
+    "anytime_hv_auc": MetricInfo("max", label="anytime HV AUC",
+                                 description="normalised area under the HV-ratio curve over the call's budget "
+                                 "(10% to 100%), mean over the scored calls"),
+    "anytime_igd_plus_auc": MetricInfo("min", label="anytime IGD+ AUC",
+                                       description="normalised area under the normalised IGD+ curve over the call's "
+                                       "budget (10% to 100%), mean over the scored calls"),
+}
+
+
+class CallLog:
+    """The rows one call evaluated, in order: lists of arrays appended batch by batch."""
+
+    __slots__ = ("F", "G")
+
+    def __init__(self):
+        self.F: list[np.ndarray] = []
+        self.G: list[np.ndarray] = []
+
+    def append(self, F, G) -> None:
+        # copies: a plugin owns the arrays it was given and may change them in place
+        self.F.append(np.array(F, dtype=float))
+        self.G.append(np.array(G, dtype=float))
+
+    def rows(self) -> tuple[np.ndarray, np.ndarray]:
+        if not self.F:
+            return np.zeros((0, 0)), np.zeros((0, 0))
+        return np.concatenate(self.F), np.concatenate(self.G)
+
+
+def checkpoints(n_evals: int, budget: int | None, fractions=FRACTIONS) -> np.ndarray:
+    """Evaluation counts at the checkpoints: ``round(f * budget)`` (at least 1), or of ``n_evals`` without a budget."""
+    total = budget if budget is not None else n_evals
+    return np.maximum(1, np.round(np.asarray(fractions) * total)).astype(int)
+
+
+def call_curves(F: np.ndarray, G: np.ndarray, reference: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """``(len(counts), 3)``: per checkpoint the HV ratio, the normalised IGD+ and whether any point was feasible,
+    of the feasible non-dominated set of the first ``counts[i]`` rows of ``F`` against ``reference``."""
+    import moocore
+
+    reference = np.atleast_2d(np.asarray(reference, dtype=float))
+    n_obj = reference.shape[1]
+    ideal, nadir = reference.min(axis=0), reference.max(axis=0)
+    span = np.where(nadir - ideal > 0, nadir - ideal, 1.0)
+    ref_n = (reference - ideal) / span
+    ref_point = np.full(n_obj, 1.0 + HV_MARGIN)
+    hv_front = float(moocore.hypervolume(ref_n[np.all(ref_n < ref_point, axis=1)], ref=ref_point))
+    worst = float(moocore.igd_plus(ref_point[None, :], ref=ref_n))
+    feasible = violation(G) <= 0 if len(F) else np.zeros(0, dtype=bool)
+    F_n = (F - ideal) / span if len(F) else np.zeros((0, n_obj))
+    out = np.empty((len(counts), 3))
+    kept = np.zeros((0, n_obj))  # the non-dominated feasible set so far
+    start = 0
+    for i, count in enumerate(counts):
+        stop = min(int(count), len(F_n))
+        new = F_n[start:stop][feasible[start:stop]]
+        start = max(start, stop)
+        if len(new):
+            kept = moocore.filter_dominated(np.concatenate([kept, new])) if len(kept) else moocore.filter_dominated(new)
+        if len(kept):
+            inside = kept[np.all(kept < ref_point, axis=1)]
+            hv = float(moocore.hypervolume(inside, ref=ref_point)) if len(inside) else 0.0
+            out[i] = (hv / hv_front if hv_front > 0 else np.nan, float(moocore.igd_plus(kept, ref=ref_n)), 1.0)
+        else:
+            out[i] = (0.0, worst, 0.0)
+    return out
+
+
+def normalised_area(values: np.ndarray, fractions=FRACTIONS) -> np.ndarray:
+    """Trapezoid area under each column of ``values (n_checkpoints, ...)`` over ``fractions``, over their span."""
+    x = np.asarray(fractions, dtype=float)
+    return np.trapezoid(values, x, axis=0) / (x[-1] - x[0])
+
+
+class AnytimeRecorder:
+    """What the measuring boundary keeps of every call, and the per-run summary of the scored calls.
+
+    :meth:`begin` is called with each call's problem before the plugin sees it and returns the call's
+    :class:`CallLog`; :meth:`end` after the call with its evaluation count. A call is scored when the next one
+    begins or at :meth:`summary`, so its problem's reference front is asked for after the benchmark problem used
+    it. ``seconds`` is the time spent here (s).
+    """
+
+    def __init__(self, fractions=FRACTIONS):
+        self.fractions = tuple(fractions)
+        self.pending: tuple | None = None
+        self.curves: list[np.ndarray] = []  # per scored call, (n_checkpoints, 3)
+        self.evals: list[np.ndarray] = []
+        self.seconds = 0.0
+
+    def begin(self, problem) -> CallLog:
+        self.flush()
+        log = CallLog()
+        self.pending = (problem, log, None)
+        return log
+
+    def end(self, n_evals: int) -> None:
+        if self.pending is not None:
+            problem, log, _ = self.pending
+            self.pending = (problem, log, int(n_evals))
+
+    def flush(self) -> None:
+        """Score the pending call (if it finished and its problem declares a reference front)."""
+        if self.pending is None:
+            return
+        problem, log, n_evals = self.pending
+        self.pending = None
+        if n_evals is None or n_evals == 0:  # a failed call, or none evaluated
+            return
+        tick = time.perf_counter()
+        reference = problem.reference_front()
+        if reference is not None and len(reference):
+            F, G = log.rows()
+            counts = checkpoints(n_evals, problem.max_evals, self.fractions)
+            self.curves.append(call_curves(F, G, reference, counts))
+            self.evals.append(np.minimum(counts, n_evals))
+        self.seconds += time.perf_counter() - tick
+
+    def summary(self):
+        """``(metrics, table)``: :data:`ANYTIME_METRICS` and the per-checkpoint quantiles over the scored calls
+        (a DataFrame of :data:`TABLE_COLUMNS`); ``({}, None)`` when no call was scored."""
+        self.flush()
+        if not self.curves:
+            return {}, None
+        import pandas as pd
+
+        tick = time.perf_counter()
+        curves = np.stack(self.curves)  # (calls, checkpoints, 3)
+        columns = {
+            "fraction": np.asarray(self.fractions, dtype=float),
+            "evals": np.median(np.stack(self.evals), axis=0),
+            "calls": np.full(len(self.fractions), len(curves)),
+            "feasible": curves[:, :, 2].mean(axis=0),
+        }
+        for j, indicator in enumerate(INDICATORS):
+            values = curves[:, :, j]
+            for stat, q in QUANTILES.items():
+                columns[f"{indicator}_{stat}"] = np.quantile(values, q, axis=0)
+            columns[f"{indicator}_mean"] = values.mean(axis=0)
+        areas = normalised_area(curves[:, :, :2].transpose(1, 0, 2), self.fractions)  # (calls, 2)
+        metrics = {
+            "anytime_calls": float(len(curves)),
+            "anytime_hv_auc": float(np.mean(areas[:, 0])),
+            "anytime_igd_plus_auc": float(np.mean(areas[:, 1])),
+        }
+        self.seconds += time.perf_counter() - tick
+        return metrics, pd.DataFrame(columns)[list(TABLE_COLUMNS)]
+
+
+def declare(declared: dict) -> dict:
+    """A record's declarations with the anytime metrics (after the problem's and the framework's own) and the
+    ``anytime`` run table the archive keeps."""
+    declared = dict(declared)
+    metrics = dict(declared.get("metrics") or {})
+    for name, info in ANYTIME_METRICS.items():
+        metrics.setdefault(name, asdict(info))
+    archive = dict(declared.get("archive") or {})
+    archive.setdefault(TABLE, {name: asdict(column) for name, column in ARCHIVE_COLUMNS.items()})
+    return {**declared, "metrics": metrics, "archive": archive}
