@@ -31,6 +31,7 @@ from dataclasses import asdict
 import numpy as np
 
 from harness.api import ArchiveColumn, MetricInfo, violation
+from harness.dominance import nondominated_mask
 
 #: checkpoints as fractions of a call's budget
 FRACTIONS = tuple(round(0.1 * i, 1) for i in range(1, 11))
@@ -98,27 +99,28 @@ def call_curves(F: np.ndarray, G: np.ndarray, reference: np.ndarray, counts: np.
     n_obj = reference.shape[1]
     ideal, nadir = reference.min(axis=0), reference.max(axis=0)
     span = np.where(nadir - ideal > 0, nadir - ideal, 1.0)
-    ref_n = (reference - ideal) / span
+    ref_n = np.ascontiguousarray((reference - ideal) / span)
     ref_point = np.full(n_obj, 1.0 + HV_MARGIN)
-    hv_front = float(moocore.hypervolume(ref_n[np.all(ref_n < ref_point, axis=1)], ref=ref_point))
+    # one hypervolume object for the call's checkpoints: moocore's per-call checks cost more than a 2-D volume
+    volume = moocore.Hypervolume(ref=ref_point)
+    hv_front = float(volume(ref_n))
     worst = float(moocore.igd_plus(ref_point[None, :], ref=ref_n))
     feasible = violation(G) <= 0 if len(F) else np.zeros(0, dtype=bool)
     F_n = (F - ideal) / span if len(F) else np.zeros((0, n_obj))
     out = np.empty((len(counts), 3))
     kept = np.zeros((0, n_obj))  # the non-dominated feasible set so far
-    start = 0
+    start, score = 0, (0.0, worst, 0.0)
     for i, count in enumerate(counts):
         stop = min(int(count), len(F_n))
         new = F_n[start:stop][feasible[start:stop]]
         start = max(start, stop)
-        if len(new):
-            kept = moocore.filter_dominated(np.concatenate([kept, new])) if len(kept) else moocore.filter_dominated(new)
-        if len(kept):
+        if len(new):  # else the set, and its scores, are those of the checkpoint before
+            pool = np.concatenate([kept, new]) if len(kept) else new
+            kept = np.ascontiguousarray(pool[nondominated_mask(pool)])
             inside = kept[np.all(kept < ref_point, axis=1)]
-            hv = float(moocore.hypervolume(inside, ref=ref_point)) if len(inside) else 0.0
-            out[i] = (hv / hv_front if hv_front > 0 else np.nan, float(moocore.igd_plus(kept, ref=ref_n)), 1.0)
-        else:
-            out[i] = (0.0, worst, 0.0)
+            hv = float(volume(inside)) if len(inside) else 0.0
+            score = (hv / hv_front if hv_front > 0 else np.nan, float(moocore.igd_plus(kept, ref=ref_n)), 1.0)
+        out[i] = score
     return out
 
 
@@ -213,3 +215,81 @@ def declare(declared: dict) -> dict:
     archive = dict(declared.get("archive") or {})
     archive.setdefault(TABLE, {name: asdict(column) for name, column in ARCHIVE_COLUMNS.items()})
     return {**declared, "metrics": metrics, "archive": archive}
+
+
+# --------------------------------------------------------------------------------------------- arms
+#: what :func:`arm_curves` gives per arm and checkpoint, per indicator: the median over the arm's runs of each
+#: run's median over its calls, the quartiles over the runs of the same, and the median over the runs of each
+#: run's own quartiles over its calls (the spread within a run)
+ARM_STATISTICS = ("median", "q25_runs", "q75_runs", "q25_calls", "q75_calls")
+
+
+def run_tables(records: list[dict]) -> list:
+    """The ``anytime`` tables of ``records`` (a folder's or the archive's), those that have one."""
+    from harness.records import run_table
+
+    tables = [run_table(r, TABLE) for r in records]
+    return [t for t in tables if t is not None]
+
+
+def arm_curves(arms) -> "pd.DataFrame":
+    """One row per arm and checkpoint: the arm's key values, ``fraction``, ``evals`` (median over runs),
+    ``runs``, ``calls`` (summed over the runs) and per indicator the :data:`ARM_STATISTICS`
+    (``hv_median``, ``hv_q25_runs``, ...); empty when no run of any arm has anytime data."""
+    import pandas as pd
+
+    rows = []
+    keys = list(arms[0].keys) if arms else []
+    for arm in arms:
+        tables = [t for t in run_tables(arm.records) if len(t) == len(FRACTIONS)]
+        if not tables:
+            continue
+        for i, fraction in enumerate(tables[0]["fraction"].to_numpy()):
+            row = {**dict(zip(arm.keys, arm.values)), "arm": arm.label, "fraction": float(fraction),
+                   "evals": float(np.median([t["evals"].iloc[i] for t in tables])), "runs": len(tables),
+                   "calls": int(sum(t["calls"].iloc[i] for t in tables))}
+            for indicator in INDICATORS:
+                medians = np.array([t[f"{indicator}_median"].iloc[i] for t in tables], dtype=float)
+                row[f"{indicator}_median"] = float(np.median(medians))
+                row[f"{indicator}_q25_runs"], row[f"{indicator}_q75_runs"] = np.quantile(medians, [0.25, 0.75])
+                row[f"{indicator}_q25_calls"] = float(np.median([t[f"{indicator}_q25"].iloc[i] for t in tables]))
+                row[f"{indicator}_q75_calls"] = float(np.median([t[f"{indicator}_q75"].iloc[i] for t in tables]))
+            rows.append(row)
+    columns = [*keys, "arm", "fraction", "evals", "runs", "calls",
+               *(f"{indicator}_{stat}" for indicator in INDICATORS for stat in ARM_STATISTICS)]
+    return pd.DataFrame(rows, columns=columns)
+
+
+INDICATOR_LABELS = {"hv": "HV ratio (higher is better)", "igd_plus": "normalised IGD+ (lower is better)"}
+
+
+def draw_curves(arms, out_dir, settings: dict) -> list:
+    """``sweep_anytime``: per indicator, each arm's median curve over the budget with the quartiles over its runs
+    (band) and the median of the runs' quartiles over calls (dotted); nothing when no run has anytime data."""
+    from harness.figures import DEFAULT_FORMATS, colors, new_figure, save, suptitle, title
+
+    table = arm_curves(arms)
+    if not len(table):
+        return []
+    arm_colors = dict(zip([a.label for a in arms], colors(len(arms))))
+    fig = new_figure(figsize=(11.5, 4.3), layout="constrained")
+    axes = fig.subplots(1, len(INDICATORS))
+    for ax, indicator in zip(axes, INDICATORS):
+        for label, rows in table.groupby("arm", sort=False):
+            color = arm_colors.get(label, "k")
+            x = rows["fraction"].to_numpy() * 100
+            ax.plot(x, rows[f"{indicator}_median"], color=color, lw=1.4, marker="o", ms=3,
+                    label=f"{label} ({int(rows['runs'].iloc[0])} runs, {int(rows['calls'].iloc[0])} calls)")
+            ax.fill_between(x, rows[f"{indicator}_q25_runs"], rows[f"{indicator}_q75_runs"], color=color, alpha=0.2,
+                            lw=0)
+            for stat in ("q25_calls", "q75_calls"):
+                ax.plot(x, rows[f"{indicator}_{stat}"], color=color, lw=0.8, ls=":")
+        if indicator == "igd_plus" and (table[f"{indicator}_median"] > 0).all():
+            ax.set_yscale("log")
+        ax.set(xlabel="evaluations (% of the call's budget)", ylabel=INDICATOR_LABELS[indicator])
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    what = ("Anytime quality within an optimizer call (line: median over runs of the median over calls; band: "
+            "quartiles over runs; dotted: quartiles over calls)")
+    suptitle(fig, title(settings, what, int(table.groupby("arm")["runs"].first().sum())))
+    return save(fig, out_dir, "sweep_anytime", settings.get("formats", DEFAULT_FORMATS))

@@ -129,7 +129,10 @@ def plot_records(
     paths: list[Path] = []
     if len(targets) == 1 and None not in targets:
         paths += [Path(p) for p in resolve(targets.pop())(arms, out_dir, settings)]
-    return paths + draw_error_curves(arms, out_dir, settings) + draw_boxplots(arms, out_dir, settings)
+    from harness.anytime import draw_curves
+
+    return (paths + draw_error_curves(arms, out_dir, settings) + draw_curves(arms, out_dir, settings)
+            + draw_boxplots(arms, out_dir, settings))
 
 
 def main(argv: list[str] | None = None) -> int:
