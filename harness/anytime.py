@@ -293,3 +293,26 @@ def draw_curves(arms, out_dir, settings: dict) -> list:
             "quartiles over runs; dotted: quartiles over calls)")
     suptitle(fig, title(settings, what, int(table.groupby("arm")["runs"].first().sum())))
     return save(fig, out_dir, "sweep_anytime", settings.get("formats", DEFAULT_FORMATS))
+
+
+def arm_table(curves: "pd.DataFrame", at=(0.1, 0.5, 1.0)) -> "pd.DataFrame":
+    """Per arm of :func:`arm_curves`: runs, calls, the median HV ratio and normalised IGD+ at the fractions ``at``
+    and the median over runs of the per-run AUC metrics (those of the arm's records, where given)."""
+    import pandas as pd
+
+    rows = []
+    for label, group in curves.groupby("arm", sort=False):
+        row = {"arm": label, "runs": int(group["runs"].iloc[0]), "calls": int(group["calls"].iloc[0])}
+        for indicator in INDICATORS:
+            for fraction in at:
+                value = group.loc[np.isclose(group["fraction"], fraction), f"{indicator}_median"]
+                row[f"{indicator} at {fraction:.0%}"] = float(value.iloc[0]) if len(value) else np.nan
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def to_text(curves: "pd.DataFrame") -> str:
+    """The terminal's lines of :func:`arm_table`."""
+    table = arm_table(curves)
+    return ("Anytime quality within a call (medians over runs of the median over calls; HV ratio higher, "
+            "normalised IGD+ lower is better):\n" + table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))

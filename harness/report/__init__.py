@@ -14,6 +14,8 @@ command line (``python -m harness.report``). This module puts them together:
 - ``montecarlo.csv``: where the problem declares error curves, their Monte Carlo statistics per arm
   (:mod:`harness.montecarlo`); the summary's rows of the curves' metrics carry ``mc_time``, ``mc_time_std``
   and ``mc_mean``, which ``--stat mc_time`` or ``--stat mc_mean`` shows in the cells;
+- ``anytime_curves.csv``: where runs carry anytime data (:mod:`harness.anytime`), each arm's anytime curves
+  (the median HV ratio and normalised IGD+ over runs at each checkpoint of a call's budget, their quartiles);
 - on the terminal, a compact table of the same cells (:func:`.text.to_text`);
 - with ``--html``, one self-contained page of the tables, figures and claims (:mod:`.html`).
 
@@ -27,6 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from harness.anytime import arm_curves
 from harness.arms import clashing_keys, config_row, group_records, value_text
 from harness.montecarlo import summaries
 from harness.records import atomic_write_csv, atomic_write_text, records_table
@@ -42,6 +45,8 @@ DEFAULT_BY = ("problem", "optimizer")
 #: the Monte Carlo statistics a summary row of an error curve's metric carries
 MC_COLUMNS = ("mc_time", "mc_time_std", "mc_mean")
 DEFAULT_ALPHA = 0.05
+#: the anytime curves per arm and checkpoint (harness.anytime.arm_curves), where any run has them
+ANYTIME_FILE = "anytime_curves.csv"
 
 __all__ = [
     "COMPARISONS", "DEFAULT_ALPHA", "DEFAULT_BY", "REFERENCE_COLUMNS", "STATISTICS", "ReportError",
@@ -119,7 +124,7 @@ def build_summary(
         summary = pd.concat([summary, reference_columns(summary, by[-1], reported)], axis=1)
     summary.attrs.update(
         by=by, directions=sense, units=units(records, metrics), labels=labels(records, metrics), source=source,
-        montecarlo=mc, alpha=alpha, negligible=negligible, notes=notes,
+        montecarlo=mc, anytime=arm_curves(arms), alpha=alpha, negligible=negligible, notes=notes,
     )
     return summary
 
@@ -162,4 +167,7 @@ def write_tables(summary: pd.DataFrame, out_dir: Path, *, stat: str = "mean", la
     if len(summary.attrs["montecarlo"]):
         written.append(out_dir / "montecarlo.csv")
         atomic_write_csv(written[-1], summary.attrs["montecarlo"])
+    if len(summary.attrs.get("anytime", ())):
+        written.append(out_dir / ANYTIME_FILE)
+        atomic_write_csv(written[-1], summary.attrs["anytime"])
     return written

@@ -132,6 +132,10 @@ def main(argv: list[str] | None = None) -> int:
     for note in summary.attrs.get("notes", []) + (ranking.notes if ranking is not None else []):
         print(f"note: {note}", file=sys.stderr)
     print(to_text(summary, args.stat))
+    if len(summary.attrs.get("anytime", ())):
+        from harness import anytime
+
+        print(f"\n{anytime.to_text(summary.attrs['anytime'])}")
     if ranking is not None:
         print(f"\n{ranks.to_text(ranking)}\n")
     for path in written:

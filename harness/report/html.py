@@ -4,7 +4,8 @@ It holds the summary table (pandas ``Styler.to_html``: the cells and headers of 
 against the control, the best arm in bold where the marks say it differs), the notes, the figures the
 records' problem declares and the framework's box plots (drawn by :mod:`harness.plot` and embedded as base64
 PNG), the claims where the problem's study declares them (``BenchmarkProblem.claims``), the rankings across problems
-with their critical-difference diagram where ``--ranks`` asks for them (:mod:`.ranks`), and the failed jobs.
+with their critical-difference diagram where ``--ranks`` asks for them (:mod:`.ranks`), the anytime quality
+of the optimizer calls where runs carry it (:mod:`harness.anytime`), and the failed jobs.
 Styles are inline; the page loads nothing else and runs no script.
 """
 
@@ -59,6 +60,10 @@ def _figures(results: Results) -> list[tuple[str, bytes]]:
         if not results.part and (results.path / RECORD_NAME).is_file():
             paths = plot.plot_run(results.path, scratch, ("png",)) if (records[0].get("declarations") or {}).get(
                 "figures", {}).get("run") else []
+            from harness.anytime import draw_curves
+
+            arms = plot.sweep_arms(records, None, results.settings)
+            paths += draw_curves(arms, Path(scratch), {"keys": [], "sweep": results.name, "formats": ("png",)})
         else:
             paths = plot.plot_records(records, results.settings, Path(scratch), results.name, None, ("png",))
         return [(Path(p).stem, Path(p).read_bytes()) for p in paths if Path(p).suffix == ".png"]
@@ -119,6 +124,20 @@ def ranks_html(ranking) -> list[str]:
     return lines
 
 
+def anytime_html(curves: pd.DataFrame) -> list[str]:
+    """The anytime section: per arm the median HV ratio and normalised IGD+ at 10%, 50% and 100% of a call's
+    budget (the curves themselves are the figure ``sweep_anytime``)."""
+    from harness.anytime import arm_table
+
+    table = arm_table(curves)
+    caption = ("Anytime quality within an optimizer call: the feasible non-dominated set of the points evaluated so "
+               "far, against the call's reference front (median over runs of each run's median over its calls; HV "
+               "ratio higher, normalised IGD+ lower is better). Curves: figure sweep_anytime; every checkpoint: "
+               "anytime_curves.csv.")
+    styler = table.style.hide(axis="index").format(precision=4).set_caption(html.escape(caption))
+    return ["<h2>Anytime quality</h2>", styler.to_html()]
+
+
 def page(records: list[dict], summary: pd.DataFrame, source: "Results | Path", stat: str = "mean",
          ranking=None) -> str:
     """The whole page, as text, for the records of ``source`` (a folder or :class:`harness.results.Results`);
@@ -141,6 +160,8 @@ def page(records: list[dict], summary: pd.DataFrame, source: "Results | Path", s
     ]
     if ranking is not None:
         parts += ranks_html(ranking)
+    if len(summary.attrs.get("anytime", ())):
+        parts += anytime_html(summary.attrs["anytime"])
     rows, problem = claims_rows(records, results_dir)
     if rows or problem:
         parts.append("<h2>Claims</h2>")
