@@ -105,21 +105,22 @@ def call_curves(F: np.ndarray, G: np.ndarray, reference: np.ndarray, counts: np.
     volume = moocore.Hypervolume(ref=ref_point)
     hv_front = float(volume(ref_n))
     worst = float(moocore.igd_plus(ref_point[None, :], ref=ref_n))
-    feasible = violation(G) <= 0 if len(F) else np.zeros(0, dtype=bool)
-    F_n = (F - ideal) / span if len(F) else np.zeros((0, n_obj))
+    feasible = np.flatnonzero(violation(G) <= 0) if len(F) else np.zeros(0, dtype=int)
+    candidates = np.ascontiguousarray((F[feasible] - ideal) / span) if len(feasible) else np.zeros((0, n_obj))
+    ends = np.searchsorted(feasible, np.asarray(counts), side="left")  # feasible rows among the first counts[i]
     out = np.empty((len(counts), 3))
     kept = np.zeros((0, n_obj))  # the non-dominated feasible set so far
     start, score = 0, (0.0, worst, 0.0)
-    for i, count in enumerate(counts):
-        stop = min(int(count), len(F_n))
-        new = F_n[start:stop][feasible[start:stop]]
-        start = max(start, stop)
-        if len(new):  # else the set, and its scores, are those of the checkpoint before
-            pool = np.concatenate([kept, new]) if len(kept) else new
-            kept = np.ascontiguousarray(pool[nondominated_mask(pool)])
-            inside = kept[np.all(kept < ref_point, axis=1)]
-            hv = float(volume(inside)) if len(inside) else 0.0
-            score = (hv / hv_front if hv_front > 0 else np.nan, float(moocore.igd_plus(kept, ref=ref_n)), 1.0)
+    for i, stop in enumerate(ends):
+        if stop > start:  # else the set, and its scores, are those of the checkpoint before
+            pool = np.concatenate([kept, candidates[start:stop]]) if len(kept) else candidates[start:stop]
+            mask = nondominated_mask(pool)
+            start = stop
+            if not (len(kept) and mask[:len(kept)].all() and not mask[len(kept):].any()):  # the set changed
+                kept = np.ascontiguousarray(pool[mask])
+                # moocore's volume leaves out the points that do not dominate the reference point
+                hv = float(volume(kept))
+                score = (hv / hv_front if hv_front > 0 else np.nan, float(moocore.igd_plus(kept, ref=ref_n)), 1.0)
         out[i] = score
     return out
 

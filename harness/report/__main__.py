@@ -1,6 +1,6 @@
 """``python -m harness.report RESULTS_DIR [--against PART [--all-seeds]] [--by KEY ...] [--metrics NAME ... | --all]
 [--out DIR] [--control ARM] [--stat STAT] [--reference NAME_OR_FILE] [--alpha A] [--negligible W] [--html]
-[--ranks [--block problem|problem-seed] [--nemenyi] [--rope W]]``
+[--ranks [--block problem|problem-seed] [--nemenyi] [--rope W]] [--export ioh DIR]``
 
 Reads every ``record.json`` under RESULTS_DIR (unreadable or foreign ones are skipped with a warning), or the
 runs of an archive part when RESULTS_DIR names one (``default/table5``, see ``python -m harness.archive list``);
@@ -14,6 +14,7 @@ also ``report.html``; see docs/report.md). With ``--ranks`` it also ranks the ar
 folder spans (average ranks, Friedman, pairwise signed-rank with Holm, cliques, ``ranks.csv``,
 ``ranks_pairs.csv`` and the critical-difference diagram ``ranks_cd.png``; docs/report.md, "Rankings across
 problems").
+With ``--export ioh DIR`` it also writes the runs' anytime curves in the IOHprofiler format (docs/anytime.md).
 """
 
 from __future__ import annotations
@@ -69,6 +70,11 @@ def parser() -> argparse.ArgumentParser:
         "--html", action="store_true",
         help="also write report.html: the tables, the figures and the study's claims in one self-contained page",
     )
+    parser.add_argument(
+        "--export", nargs=2, metavar=("FORMAT", "DIR"),
+        help="also write the runs' anytime curves in FORMAT into DIR (ioh: the IOHprofiler format that "
+             "IOHinspector and IOHanalyzer read; docs/anytime.md)",
+    )
     group = parser.add_argument_group("rankings across problems (docs/report.md)")
     group.add_argument("--ranks", action="store_true",
                        help="rank the arms (the last --by key) over the problems, on the first metric with a direction")
@@ -88,6 +94,8 @@ def main(argv: list[str] | None = None) -> int:
     if not args.ranks and (args.block or args.nemenyi or args.rope is not None):
         command.error("--block, --nemenyi and --rope go with --ranks")
     args.block = args.block or "problem"
+    if args.export and args.export[0] not in ("ioh",):
+        command.error(f"--export {args.export[0]}: no such format (choose from ioh)")
     try:
         results = warnings_as_lines(load, args.results_dir, args.archive)
         if args.against:
@@ -122,6 +130,13 @@ def main(argv: list[str] | None = None) -> int:
         written = write_tables(summary, out, stat=args.stat)
         if ranking is not None:
             written += ranks.write_ranks(ranking, out)
+        if args.export:
+            from harness.report.ioh import export_ioh
+
+            exported = export_ioh(_arms(records, summary), Path(args.export[1]))
+            if not exported:
+                raise ReportError(f"--export {args.export[0]}: no run under {args.results_dir} has anytime data")
+            written += exported
         if args.html:
             from harness.report.html import write_html
 
@@ -141,6 +156,13 @@ def main(argv: list[str] | None = None) -> int:
     for path in written:
         print(path)
     return 0
+
+
+def _arms(records: list[dict], summary):
+    """The summary's arms (its grouping keys, a config split included)."""
+    from harness.arms import group_records
+
+    return group_records(records, summary.attrs["by"])
 
 
 def _ranking(records: list[dict], args):
