@@ -147,8 +147,11 @@ class AnytimeRecorder:
         self.evals: list[np.ndarray] = []
         self.seconds = 0.0
 
-    def begin(self, problem) -> CallLog:
+    def begin(self, problem) -> CallLog | None:
+        """The log of the call about to start (``None`` when its problem declares no reference this call)."""
         self.flush()
+        if not problem.has_reference_front():
+            return None
         log = CallLog()
         self.pending = (problem, log, None)
         return log

@@ -94,6 +94,12 @@ class MOProblem(abc.ABC):
         (:mod:`harness.anytime`); the plugin's view of the problem declares none."""
         return None
 
+    def has_reference_front(self) -> bool:
+        """Whether :meth:`reference_front` may give a front this call (asked before the call, so that the
+        framework keeps the call's evaluated rows only then; it must be cheap). Default: whether the class
+        overrides :meth:`reference_front`."""
+        return type(self).reference_front is not MOProblem.reference_front
+
 
 @dataclass
 class Front:

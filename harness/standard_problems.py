@@ -41,6 +41,9 @@ class PymooProblem(MOProblem):
     def reference_front(self) -> np.ndarray | None:
         return self.front
 
+    def has_reference_front(self) -> bool:
+        return self.front is not None
+
     def evaluate(self, X):
         F, G = self.pymoo_problem.evaluate(np.atleast_2d(X), return_values_of=["F", "G"])
         if G is None or self.n_ieq == 0:

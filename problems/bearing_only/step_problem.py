@@ -155,6 +155,9 @@ class StepProblem(MOProblem):
             self._front = self.front_grid.front(self)
         return self._front
 
+    def has_reference_front(self) -> bool:
+        return self.front_grid is not None
+
     def reference_front(self) -> np.ndarray | None:
         """The reference front's objectives (the framework's anytime quality), ``None`` at a step not scored."""
         front = self.reference()

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from harness.arms import same_value
-from harness.stats import NEGLIGIBLE_A12, a12, negligible, signed_rank
+from harness.stats import NEGLIGIBLE_A12, a12, holm, negligible, signed_rank
 
 ALPHA = 0.05
 RULE = (f"significant by the paired signed-rank test at alpha = {ALPHA:g} and not negligible "
@@ -164,6 +164,61 @@ def convergence_claim(table: pd.DataFrame) -> Claim:
                                                               f"{SETTLED_M:g} m (s), means"))
 
 
+#: the anytime metrics (harness.anytime) a step's convergence is judged on, and which way is better
+ANYTIME_AUC = {"anytime_igd_plus_auc": ("min", "normalised IGD+"), "anytime_hv_auc": ("max", "HV ratio")}
+
+
+def faster_within_step(table: pd.DataFrame, metric: str, arm: str = "ncmogwo", among=PAPERS_FOUR) -> tuple[bool | None, str]:
+    """Does ``arm`` converge faster within a control step than every other arm of ``among`` that has anytime
+    data: a better area under the anytime curve of ``metric`` (:data:`ANYTIME_AUC`) over the step's budget, on
+    seeds paired between the two arms, by the paired signed-rank test Holm-corrected over the compared arms and
+    with the unpaired A12 outside the negligible band? Not judged without anytime data (runs recorded before it)."""
+    direction, _ = ANYTIME_AUC[metric]
+    values = table[metric] if metric in table else pd.Series(np.nan, index=table.index)
+    with_data = table[np.isfinite(pd.to_numeric(values, errors="coerce"))]
+    present = [other for other in among if len(_rows(table, "optimizer", other))]
+    scored = [other for other in present if len(_rows(with_data, "optimizer", other))]
+    lacking = [other for other in present if other not in scored]
+    missing = f"; no anytime data for {', '.join(lacking)} (runs recorded before it)" if lacking else ""
+    if arm not in scored or len(scored) < 2:
+        return None, (f"the records hold no anytime data for {arm if arm not in scored else 'any other arm'}: the runs "
+                      f"were recorded before the anytime quality was (rerun the arms to judge){missing}")
+    mine = _by_seed(with_data, "optimizer", arm, metric)
+    tests = []
+    for other in scored:
+        if other == arm:
+            continue
+        theirs = _by_seed(with_data, "optimizer", other, metric)
+        seeds = mine.index.intersection(theirs.index)
+        a, b = mine.loc[seeds].to_numpy(float), theirs.loc[seeds].to_numpy(float)
+        p = signed_rank(a, b) if len(seeds) >= 2 else float("nan")
+        tests.append((other, len(seeds), float(np.mean(a)) if len(a) else np.nan,
+                      float(np.mean(b)) if len(b) else np.nan, p, a12(a, b)))
+    adjusted = holm([t[4] for t in tests])
+    verdicts, parts = [], []
+    for (other, n, mean_a, mean_b, p, effect), p_holm in zip(tests, adjusted):
+        better = mean_a < mean_b if direction == "min" else mean_a > mean_b
+        verdicts.append(None if n < 2 else bool(better and p_holm < ALPHA and not negligible(effect)))
+        parts.append(f"vs {other}: {mean_a:.4g} vs {mean_b:.4g} over {n} paired seeds, Holm-adjusted signed-rank "
+                     f"p = {p_holm:.2g}, A12 = {effect:.2f}" + (" (negligible)" if negligible(effect) else ""))
+    holds = None if None in verdicts else all(verdicts)
+    return holds, f"{metric} ({'lower' if direction == 'min' else 'higher'} is better): {arm} " + "; ".join(parts) + missing
+
+
+def step_convergence_claims(table: pd.DataFrame) -> list[Claim]:
+    """Sec. 5.5's "the proposed NCMOGWOA converged more rapidly", read as the optimizer's convergence within a
+    control step: the anytime quality of its feasible non-dominated set at equal evaluations, summarised by the
+    area under its curve over the step's budget (harness.anytime), against each of the paper's other optimizers."""
+    claims = []
+    for metric, (direction, label) in ANYTIME_AUC.items():
+        statement = (f"NCMOGWOA converges faster within a control step: a {'lower' if direction == 'min' else 'higher'} "
+                     f"area under its anytime {label} curve over the step's budget than each of the paper's other "
+                     "optimizers (sec. 5.5)")
+        holds, evidence = faster_within_step(table, metric)
+        claims.append(Claim("table5", statement, holds, evidence))
+    return claims
+
+
 def experiment_claims(name: str, table: pd.DataFrame, records: list[dict] | None = None) -> list[Claim]:
     """The claims of one experiment, judged on its records table (``harness.records.records_table``, ok rows);
     ``records`` (the table's records) give the traces the convergence claim times."""
@@ -188,6 +243,8 @@ def experiment_claims(name: str, table: pd.DataFrame, records: list[dict] | None
             claims.append(Claim(name, f"NCMOGWOA has the lowest mean {metric} of the paper's four optimizers", holds, evidence))
         if name == "table5" and records is not None:
             claims.append(convergence_claim(with_settle_times(records, table)))
+        if name == "table5":
+            claims += step_convergence_claims(table)
         return claims
     raise KeyError(name)
 
