@@ -1,8 +1,8 @@
 """``python benchmarks/anytime_cost.py [--optimizers ncmogwo mopso] [--rounds N] [overrides]``: what the anytime
 scoring (harness/anytime.py) costs a whole bearing-only episode: the run's CPU seconds with ``anytime=true`` and
 ``anytime=false`` side by side, the two interleaved round by round after a warm-up run (the compiled kernels
-loaded), medians over the rounds, and the time the scoring itself measured (``anytime_s``). CPU seconds, so
-that the machine's other load moves the ratio less than it moves wall time.
+loaded), medians over the rounds, and the CPU time the scoring itself measured (``anytime_cpu_s``) with its share
+of the run's. CPU seconds, so that the machine's other load moves the figures less than it moves wall time.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("overrides", nargs="*", default=[])
     args = parser.parse_args()
-    print(f"{'optimizer':<10} {'anytime cpu s':>14} {'without cpu s':>14} {'ratio':>7} {'anytime_s':>10} "
+    print(f"{'optimizer':<10} {'anytime cpu s':>14} {'without cpu s':>14} {'ratio':>7} {'scoring cpu s':>13} "
           f"{'share':>7} {'calls':>6}")
     with tempfile.TemporaryDirectory(prefix="harness-anytime-cost-") as scratch:
         count = 0
@@ -38,11 +38,11 @@ def main() -> None:
                     if round_:
                         cpu[flag].append(run.timings["run_cpu_s"])
                         if flag:
-                            own.append(run.timings["anytime_s"])
+                            own.append(run.timings["anytime_cpu_s"])
                             calls = run.metrics["anytime_calls"]
             on, off = statistics.median(cpu[True]), statistics.median(cpu[False])
             scoring = statistics.median(own)
-            print(f"{optimizer:<10} {on:>14.2f} {off:>14.2f} {on / off:>7.3f} {scoring:>10.3f} "
+            print(f"{optimizer:<10} {on:>14.2f} {off:>14.2f} {on / off:>7.3f} {scoring:>13.3f} "
                   f"{scoring / on:>7.2%} {calls:>6.0f}")
 
 

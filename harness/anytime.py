@@ -137,7 +137,7 @@ class AnytimeRecorder:
     :meth:`begin` is called with each call's problem before the plugin sees it and returns the call's
     :class:`CallLog`; :meth:`end` after the call with its evaluation count. A call is scored when the next one
     begins or at :meth:`summary`, so its problem's reference front is asked for after the benchmark problem used
-    it. ``seconds`` is the time spent here (s).
+    it. ``seconds`` and ``cpu_seconds`` are the wall and CPU time spent here (s).
     """
 
     def __init__(self, fractions=FRACTIONS):
@@ -145,7 +145,7 @@ class AnytimeRecorder:
         self.pending: tuple | None = None
         self.curves: list[np.ndarray] = []  # per scored call, (n_checkpoints, 3)
         self.evals: list[np.ndarray] = []
-        self.seconds = 0.0
+        self.seconds = self.cpu_seconds = 0.0
 
     def begin(self, problem) -> CallLog | None:
         """The log of the call about to start (``None`` when its problem declares no reference this call)."""
@@ -169,7 +169,7 @@ class AnytimeRecorder:
         self.pending = None
         if n_evals is None or n_evals == 0:  # a failed call, or none evaluated
             return
-        tick = time.perf_counter()
+        tick, tock = time.perf_counter(), time.process_time()
         reference = problem.reference_front()
         if reference is not None and len(reference):
             F, G = log.rows()
@@ -177,6 +177,7 @@ class AnytimeRecorder:
             self.curves.append(call_curves(F, G, reference, counts))
             self.evals.append(np.minimum(counts, n_evals))
         self.seconds += time.perf_counter() - tick
+        self.cpu_seconds += time.process_time() - tock
 
     def summary(self):
         """``(metrics, table)``: :data:`ANYTIME_METRICS` and the per-checkpoint quantiles over the scored calls
@@ -186,7 +187,7 @@ class AnytimeRecorder:
             return {}, None
         import pandas as pd
 
-        tick = time.perf_counter()
+        tick, tock = time.perf_counter(), time.process_time()
         curves = np.stack(self.curves)  # (calls, checkpoints, 3)
         columns = {
             "fraction": np.asarray(self.fractions, dtype=float),
@@ -206,6 +207,7 @@ class AnytimeRecorder:
             "anytime_igd_plus_auc": float(np.mean(areas[:, 1])),
         }
         self.seconds += time.perf_counter() - tick
+        self.cpu_seconds += time.process_time() - tock
         return metrics, pd.DataFrame(columns)[list(TABLE_COLUMNS)]
 
 

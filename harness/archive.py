@@ -341,8 +341,10 @@ def _absent(value, column: str, arm: dict) -> bool:
 
 # --------------------------------------------------------------------------------------------- add
 def _same_run(archived: dict, record: dict) -> str:
-    """How ``record`` contradicts the archived run of the same config and seed ('' when it does not)."""
-    for name in sorted(set(archived["metrics"]) | set(record.get("metrics") or {})):
+    """How ``record`` contradicts the archived run of the same config and seed ('' when it does not). A metric the
+    archived run does not have (its arm was recorded before the metric existed, such as the anytime quality) is
+    no contradiction: the rerun is the archived run, and stays as archived."""
+    for name in sorted(archived["metrics"]):
         a, b = _finite(archived["metrics"].get(name)), _finite((record.get("metrics") or {}).get(name))
         if a != b:
             return f"{name} = {b} here, {a} in the archive"

@@ -150,8 +150,9 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
 
     The record's ``metrics`` are the problem's results and the optimizer's evaluation counts (identical for
     identical seeds and configs); ``timings`` are seconds: the optimizer's (measured here, at the
-    boundary), the problem's own phases (``RunResult.timings``), the rest of the run, and the whole job (wall
-    and CPU seconds: ``wall_s``, ``cpu_s``; the run's CPU seconds: ``run_cpu_s``).
+    boundary), the problem's own phases (``RunResult.timings``), the anytime scoring's (:mod:`harness.anytime`:
+    ``anytime_s``, and its CPU seconds ``anytime_cpu_s``), the rest of the run, and the whole job (wall and CPU
+    seconds: ``wall_s``, ``cpu_s``; the run's CPU seconds: ``run_cpu_s``).
     ``optimizer``, if given, is an object to run instead of building ``cfg.optimizer`` (the Python API's, or
     the one the sweeper's check built from it); ``problem`` likewise for ``cfg.problem``.
     """
@@ -195,6 +196,8 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
         record["metrics"] = {**measured.metrics(), **result.metrics, **anytime_metrics}
         phases = {**result.timings, **({"anytime_s": recorder.seconds} if recorder is not None else {})}
         record["timings"] = {**_timings(measured, phases, run_seconds), "run_cpu_s": run_cpu}
+        if recorder is not None:
+            record["timings"]["anytime_cpu_s"] = recorder.cpu_seconds
         record["status"] = "ok"
     except (ConfigError, PluginError) as err:
         record["error"] = str(err)

@@ -179,3 +179,51 @@ def test_the_convergence_claim_is_judged_from_the_traces(smoke):
     out, _ = smoke
     text = (out / "REPRODUCTION.md").read_text()
     assert "NCMOGWOA's localization converges first" in text and "time to stay under 1 m (s), means" in text
+
+
+def _anytime_rows(values: dict[str, list[float]], metric: str = "anytime_igd_plus_auc") -> pd.DataFrame:
+    return pd.DataFrame([{"optimizer": arm, "seed": s, metric: v} for arm, series in values.items()
+                         for s, v in enumerate(series)])
+
+
+def test_the_step_convergence_claim_holds_only_against_every_arm_after_holm():
+    from problems.bearing_only.paper.claims import faster_within_step
+
+    rng = np.random.default_rng(0)
+    better = list(0.01 + 0.001 * rng.random(8))
+    worse = [v + 0.005 for v in better]
+    holds, evidence = faster_within_step(_anytime_rows({"ncmogwo": better, "mopso": worse, "moaoa": worse}),
+                                         "anytime_igd_plus_auc")
+    assert holds is True and "Holm-adjusted" in evidence and "over 8 paired seeds" in evidence
+    # eight seeds all one way: signed-rank p = 2/256 each; Holm over two arms keeps both under 0.05
+    holds, _ = faster_within_step(_anytime_rows({"ncmogwo": better, "mopso": worse, "moaoa": better}),
+                                  "anytime_igd_plus_auc")
+    assert holds is False, "no difference from one arm: the claim does not hold"
+    # HV: higher is better, so the same numbers read the other way
+    holds, _ = faster_within_step(_anytime_rows({"ncmogwo": better, "mopso": worse}, "anytime_hv_auc"),
+                                  "anytime_hv_auc")
+    assert holds is False
+
+
+def test_the_step_convergence_claim_is_not_judged_without_anytime_data_and_says_which_arms_lack_it():
+    from problems.bearing_only.paper.claims import faster_within_step
+
+    archived = pd.DataFrame([{"optimizer": arm, "seed": s, "pos_rmse": 1.0} for arm in ("ncmogwo", "mopso")
+                             for s in range(5)])
+    holds, evidence = faster_within_step(archived, "anytime_igd_plus_auc")
+    assert holds is None and "recorded before" in evidence
+    # fresh cheap arms beside archived SQP runs: judged on the arms that have the data, SQP named
+    rows = _anytime_rows({"ncmogwo": [0.01] * 6, "mopso": [0.02] * 6})
+    rows = pd.concat([rows, pd.DataFrame([{"optimizer": "sqp", "seed": s, "pos_rmse": 1.0} for s in range(6)])])
+    holds, evidence = faster_within_step(rows, "anytime_igd_plus_auc")
+    assert holds is not None and "no anytime data for sqp" in evidence
+
+
+def test_the_step_convergence_claims_are_judged_on_the_smoke_runs(smoke):
+    out, _ = smoke
+    text = (out / "REPRODUCTION.md").read_text()
+    rows = [line for line in text.splitlines() if line.startswith("| table5: NCMOGWOA converges faster within")]
+    assert len(rows) == 2, "the IGD+ and the HV reading, each a row of the claims table"
+    for row in rows:
+        # fresh runs carry anytime data under both readings (SQP's single seed may leave the verdict open)
+        assert "recorded before" not in row and row.count("vs mopso: ") == 2, row
