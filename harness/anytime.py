@@ -20,7 +20,8 @@ it always did (after the call, for its own metrics) and the framework reuses it,
 Per run the framework keeps the quantiles over the scored calls at each checkpoint (the ``anytime`` run table,
 :data:`TABLE_COLUMNS`) and the run's metrics :data:`ANYTIME_METRICS`: the calls scored and the normalised
 areas under the HV and IGD+ curves over the budget (each call's trapezoid area over the checkpoints divided by
-their span, averaged over the calls).
+their span; the median over the calls, since a step whose reference front is nearly a point normalises a few
+calls' values far out).
 """
 
 from __future__ import annotations
@@ -57,10 +58,10 @@ ANYTIME_METRICS: dict[str, MetricInfo] = {
                                 description="optimizer calls with a reference front, scored at every checkpoint"),
     "anytime_hv_auc": MetricInfo("max", label="anytime HV AUC",
                                  description="normalised area under the HV-ratio curve over the call's budget "
-                                 "(10% to 100%), mean over the scored calls"),
+                                 "(10% to 100%), median over the scored calls"),
     "anytime_igd_plus_auc": MetricInfo("min", label="anytime IGD+ AUC",
                                        description="normalised area under the normalised IGD+ curve over the call's "
-                                       "budget (10% to 100%), mean over the scored calls"),
+                                       "budget (10% to 100%), median over the scored calls"),
 }
 
 
@@ -203,8 +204,8 @@ class AnytimeRecorder:
         areas = normalised_area(curves[:, :, :2].transpose(1, 0, 2), self.fractions)  # (calls, 2)
         metrics = {
             "anytime_calls": float(len(curves)),
-            "anytime_hv_auc": float(np.mean(areas[:, 0])),
-            "anytime_igd_plus_auc": float(np.mean(areas[:, 1])),
+            "anytime_hv_auc": float(np.median(areas[:, 0])),
+            "anytime_igd_plus_auc": float(np.median(areas[:, 1])),
         }
         self.seconds += time.perf_counter() - tick
         self.cpu_seconds += time.process_time() - tock
