@@ -146,3 +146,24 @@ def test_the_archive_keeps_the_anytime_table_beside_runs_made_before_it(tmp_path
     assert records[1]["metrics"]["anytime_hv_auc"] == json.loads(
         (tmp_path / "runs" / "s1" / "record.json").read_text())["metrics"]["anytime_hv_auc"]
     assert sorted(records) == [0, 1]
+
+
+def test_the_report_and_its_page_carry_the_arms_anytime_curves(tmp_path, capsys):
+    from harness.report.__main__ import main
+
+    for optimizer in ("nsga2", "mopso"):
+        for seed in (0, 1):
+            harness.run(optimizer, problem="zdt1", seed=seed, out=tmp_path / "runs" / f"{optimizer}-{seed}",
+                        plot=False, n_iter=4 if optimizer == "nsga2" else 5)
+    assert main([str(tmp_path / "runs"), "--html"]) == 0
+    out = capsys.readouterr().out
+    assert "Anytime quality within a call" in out
+    curves = pd.read_csv(tmp_path / "runs" / "anytime_curves.csv")
+    assert set(curves["optimizer"]) == {"nsga2", "mopso"} and len(curves) == 2 * len(anytime.FRACTIONS)
+    assert curves["runs"].eq(2).all()
+    # the arm's median curve is the median over its runs of each run's median over calls
+    runs = [pd.read_csv(tmp_path / "runs" / f"nsga2-{seed}" / "anytime.csv") for seed in (0, 1)]
+    nsga2 = curves[curves["optimizer"] == "nsga2"]
+    np.testing.assert_allclose(nsga2["hv_median"], np.median([r["hv_median"] for r in runs], axis=0))
+    page = (tmp_path / "runs" / "report.html").read_text()
+    assert "<h2>Anytime quality</h2>" in page and 'alt="sweep_anytime"' in page
