@@ -2,8 +2,9 @@
 call's budget (docs/anytime.md).
 
 Inside the measuring boundary (:mod:`harness.measure`) a :class:`CallLog` keeps the ``F``/``G`` rows of every
-batch a call evaluates (array appends, no per-point objects). After the call, for a call whose problem declares
-a reference front (:meth:`harness.api.MOProblem.reference_front`, ``None``: no reference this call), the
+batch a call evaluates (array appends, no per-point objects), for the calls whose problem says it has a reference
+front (:meth:`harness.api.MOProblem.has_reference_front`). After such a call, if its problem gives the front
+(:meth:`harness.api.MOProblem.reference_front`, ``None``: no reference this call), the
 feasible non-dominated set of the first ``c`` rows is scored at each checkpoint ``c`` (fractions
 :data:`FRACTIONS` of the call's budget ``max_evals``, or of the evaluations it made when it has no budget):
 
@@ -46,7 +47,7 @@ TABLE_COLUMNS = (
     "fraction", "evals", "calls", "feasible",
     *(f"{indicator}_{stat}" for indicator in INDICATORS for stat in (*QUANTILES, "mean")),
 )
-#: how the archive keeps the table (harness.archive): single precision, which the curves' figures never see
+#: how the archive keeps the table (harness.archive): single precision, ample for curves that are drawn and pooled
 ARCHIVE_COLUMNS = {
     "fraction": ArchiveColumn("float64"), "evals": ArchiveColumn("float32"), "calls": ArchiveColumn("int32"),
     "feasible": ArchiveColumn("float32"), **{c: ArchiveColumn("float32") for c in TABLE_COLUMNS[4:]},

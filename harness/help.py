@@ -28,6 +28,7 @@ OVERRIDES = (
     ("hydra.run.dir=DIR", "where a single run writes"),
     ("--config-dir DIR", "add your own config folder (DIR/optimizer/mine.yaml for optimizer=mine)"),
     ("progress=false plot=false", "no progress bar, no figures of a single run"),
+    ("anytime=false", "no anytime quality of the optimizer calls (anytime.csv; docs/anytime.md)"),
 )
 
 #: the names ``problem=pymoo problem.name=NAME`` takes: pymoo's multi-objective problems, as the plugin reads them
