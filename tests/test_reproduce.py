@@ -217,6 +217,10 @@ def test_the_step_convergence_claim_is_not_judged_without_anytime_data_and_says_
     rows = pd.concat([rows, pd.DataFrame([{"optimizer": "sqp", "seed": s, "pos_rmse": 1.0} for s in range(6)])])
     holds, evidence = faster_within_step(rows, "anytime_igd_plus_auc")
     assert holds is not None and "no anytime data for sqp" in evidence
+    # an arm of one seed: not judged, and said why
+    rows = _anytime_rows({"ncmogwo": [0.01] * 6, "mopso": [0.02] * 6, "sqp": [0.02]})
+    holds, evidence = faster_within_step(rows, "anytime_igd_plus_auc")
+    assert holds is None and "vs sqp: too few paired runs (1)" in evidence
 
 
 def test_the_step_convergence_claims_are_judged_on_the_smoke_runs(smoke):

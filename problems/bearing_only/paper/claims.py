@@ -198,7 +198,11 @@ def faster_within_step(table: pd.DataFrame, metric: str, arm: str = "ncmogwo", a
     verdicts, parts = [], []
     for (other, n, mean_a, mean_b, p, effect), p_holm in zip(tests, adjusted):
         better = mean_a < mean_b if direction == "min" else mean_a > mean_b
-        verdicts.append(None if n < 2 else bool(better and p_holm < ALPHA and not negligible(effect)))
+        if n < 2:
+            verdicts.append(None)
+            parts.append(f"vs {other}: too few paired runs ({n})")
+            continue
+        verdicts.append(bool(better and p_holm < ALPHA and not negligible(effect)))
         parts.append(f"vs {other}: {mean_a:.4g} vs {mean_b:.4g} over {n} paired seeds, Holm-adjusted signed-rank "
                      f"p = {p_holm:.2g}, A12 = {effect:.2f}" + (" (negligible)" if negligible(effect) else ""))
     holds = None if None in verdicts else all(verdicts)
