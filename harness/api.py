@@ -90,6 +90,18 @@ class MOProblem(abc.ABC):
     def evaluate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Objectives ``F (n, n_obj)`` and constraints ``G (n, n_ieq)`` of ``X (n, n_var)``."""
 
+    def reference_front(self) -> np.ndarray | None:
+        """Objectives ``(m, n_obj)`` of this call's reference Pareto front, or ``None`` (the default): no
+        reference this call. The framework asks for it after the call, to score the call's anytime quality
+        (:mod:`harness.indicators.anytime`); the plugin's view of the problem declares none."""
+        return None
+
+    def has_reference_front(self) -> bool:
+        """Whether :meth:`reference_front` may give a front this call (asked before the call, so that the
+        framework keeps the call's evaluated rows only then; it must be cheap). Default: whether the class
+        overrides :meth:`reference_front`."""
+        return type(self).reference_front is not MOProblem.reference_front
+
 
 @dataclass
 class Front:

@@ -53,7 +53,9 @@ def test_the_page_is_self_contained(sweep, cli):
     assert out.returncode == 0, out.stderr
     page = (sweep / "report.html").read_text()
     assert str(sweep / "report.html") in out.stdout
-    assert page.count("<table") == 1 and page.count("src=\"data:image/png;base64,") >= 1  # the box plots
+    # the summary and the anytime quality's table (zdt1 declares its front, so every call is scored)
+    assert page.count("<table") == 2 and "Anytime quality" in page
+    assert page.count("src=\"data:image/png;base64,") >= 1  # the box plots
     assert not re.search(r'(src|href)="(?!data:)', page)  # nothing to fetch: it opens from the disk
     assert "<script" not in page
     assert "against the control mopso" in page and "IGD ↓</th>" in page and "↓ lower is better" in page
@@ -80,7 +82,7 @@ def test_chromium_shows_the_tables_and_figures_without_console_errors(sweep, cli
     found = re.search(r'data-check="tables=(\d+) rows=(\d+) images=(\d+) broken=(\d+)"', dom.stdout)
     assert found, dom.stdout[-2000:] + dom.stderr[-2000:]
     tables, rows, images, broken = map(int, found.groups())
-    assert tables == 1 and rows == 2  # the summary: one row per arm
+    assert tables == 2 and rows == 4  # the summary and the anytime table: one row per arm each
     assert images == page.read_text().count("<img") >= 1 and broken == 0
     assert ":CONSOLE" not in dom.stderr
 

@@ -342,8 +342,10 @@ def _absent(value, column: str, arm: dict) -> bool:
 
 # --------------------------------------------------------------------------------------------- add
 def _same_run(archived: dict, record: dict) -> str:
-    """How ``record`` contradicts the archived run of the same config and seed ('' when it does not)."""
-    for name in sorted(set(archived["metrics"]) | set(record.get("metrics") or {})):
+    """How ``record`` contradicts the archived run of the same config and seed ('' when it does not). A metric the
+    archived run does not have (its arm was recorded before the metric existed, such as the anytime quality) is
+    no contradiction: the rerun is the archived run, and stays as archived."""
+    for name in sorted(archived["metrics"]):
         a, b = finite(archived["metrics"].get(name)), finite((record.get("metrics") or {}).get(name))
         if a != b:
             return f"{name} = {b} here, {a} in the archive"
@@ -413,7 +415,9 @@ def _write(archive: Path, plan: dict) -> None:
     part_dir.mkdir(parents=True, exist_ok=True)
     info = plan["info"] or {"format": FORMAT, "name": plan["name"], "arms": {}, "batches": []}
     batch = f"{len(info['batches']):04d}"
-    spec = archive_spec(new[-1])
+    spec = {}  # the tables any of the new runs declares (a run that scored no anytime call has no anytime table)
+    for record in new:
+        spec.update({table: columns for table, columns in archive_spec(record).items() if table not in spec})
     tables = []
     _write_parquet(_runs_table(new), part_dir / f"{batch}.runs.parquet")
     for table, columns in spec.items():

@@ -45,6 +45,8 @@ class CountingProblem(MOProblem):
         self.plugin = plugin
         self.n_evals = 0
         self.over_budget: OverBudget | None = None
+        #: where the evaluated rows go for the call's anytime quality (harness.indicators.anytime.CallLog); None: nowhere
+        self.log = None
 
     def evaluate(self, X):
         X = np.asarray(X, dtype=float)
@@ -57,7 +59,10 @@ class CountingProblem(MOProblem):
             )
             raise self.over_budget
         self.n_evals += len(X)
-        return self.inner.evaluate(X)
+        F, G = self.inner.evaluate(X)
+        if self.log is not None:
+            self.log.append(F, G)
+        return F, G
 
     def __getattr__(self, name):
         # problem-specific attributes (for example a reference front) stay reachable through the wrapper
@@ -110,7 +115,8 @@ class MeasuredOptimizer:
     ``minimize(counted_problem, rng, warm_start=front)``, ``front`` the previous call's (:func:`carried_front`).
     """
 
-    def __init__(self, optimizer, rng: np.random.Generator, name: str | None = None, warm_start: bool = False):
+    def __init__(self, optimizer, rng: np.random.Generator, name: str | None = None, warm_start: bool = False,
+                 anytime=None):
         self.optimizer = optimizer
         self.rng = rng
         self.name = name or type(optimizer).__name__
@@ -118,12 +124,16 @@ class MeasuredOptimizer:
             raise PluginError(f"optimizer {self.name!r} does not support warm starts (no supports_warm_start = True)")
         self.warm_start = bool(warm_start)
         self.previous: Front | None = None  # the last call's answer, kept only with warm starts on
+        #: a harness.running.anytime.AnytimeRecorder that keeps every call's evaluated rows; None: no anytime quality
+        self.anytime = anytime
         self.call_seconds: list[float] = []
         self.call_evals: list[int] = []
 
     def minimize(self, problem: MOProblem) -> Front:
         counted = CountingProblem(problem, self.name)
         seeds = carried_front(self.previous, problem)
+        if self.anytime is not None:
+            counted.log = self.anytime.begin(problem)
         start = time.perf_counter()
         try:
             if seeds is None:
@@ -139,6 +149,8 @@ class MeasuredOptimizer:
             raise counted.over_budget
         self.call_seconds.append(time.perf_counter() - start)
         self.call_evals.append(counted.n_evals)
+        if self.anytime is not None:
+            self.anytime.end(counted.n_evals)
         checked = check_front(front, problem, self.name)
         if self.warm_start:
             self.previous = checked

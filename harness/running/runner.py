@@ -17,6 +17,8 @@ from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
+from harness.indicators.anytime import TABLE as ANYTIME_TABLE
+from harness.running.anytime import AnytimeRecorder, declare as declare_anytime
 from harness.api import NullProgress, declarations
 from harness.running.locks import describe
 from harness.checks import ConfigError
@@ -164,8 +166,9 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
 
     The record's ``metrics`` are the problem's results and the optimizer's evaluation counts (identical for
     identical seeds and configs); ``timings`` are seconds: the optimizer's (measured here, at the
-    boundary), the problem's own phases (``RunResult.timings``), the rest of the run, and the whole job (wall
-    and CPU seconds: ``wall_s``, ``cpu_s``; the run's CPU seconds: ``run_cpu_s``).
+    boundary), the problem's own phases (``RunResult.timings``), the anytime scoring's (:mod:`harness.running.anytime`:
+    ``anytime_s``, and its CPU seconds ``anytime_cpu_s``), the rest of the run, and the whole job (wall and CPU
+    seconds: ``wall_s``, ``cpu_s``; the run's CPU seconds: ``run_cpu_s``).
     ``optimizer``, if given, is an object to run instead of building ``cfg.optimizer`` (the Python API's, or
     the one the sweeper's check built from it); ``problem`` likewise for ``cfg.problem``.
     """
@@ -194,17 +197,25 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
             optimizer = build(cfg.optimizer, "optimizer", spec.optimizer_name)
         check_warm_start(cfg, optimizer, spec.optimizer_name)
         problem_rng, optimizer_rng = streams(int(cfg.seed))
+        recorder = AnytimeRecorder() if cfg.get("anytime", True) else None
         measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name,
-                                     warm_start=bool(cfg.get("warm_start", False)))
+                                     warm_start=bool(cfg.get("warm_start", False)), anytime=recorder)
         run_start, run_start_cpu = time.perf_counter(), time.process_time()
         result = problem.run(measured, problem_rng, progress or NullProgress())
+        anytime_metrics, anytime_table = recorder.summary() if recorder is not None else ({}, None)
         run_seconds, run_cpu = time.perf_counter() - run_start, time.process_time() - run_start_cpu
         if result.trace is not None:
             atomic_write_csv(spec.output_dir / "trace.csv", result.trace)
         for name, table in result.tables.items():
             atomic_write_csv(spec.output_dir / f"{name}.csv", table)
-        record["metrics"] = {**measured.metrics(), **result.metrics}
-        record["timings"] = {**_timings(measured, result.timings, run_seconds), "run_cpu_s": run_cpu}
+        if anytime_table is not None:
+            atomic_write_csv(spec.output_dir / f"{ANYTIME_TABLE}.csv", anytime_table)
+            record["declarations"] = declare_anytime(record["declarations"])
+        record["metrics"] = {**measured.metrics(), **result.metrics, **anytime_metrics}
+        phases = {**result.timings, **({"anytime_s": recorder.seconds} if recorder is not None else {})}
+        record["timings"] = {**_timings(measured, phases, run_seconds), "run_cpu_s": run_cpu}
+        if recorder is not None:
+            record["timings"]["anytime_cpu_s"] = recorder.cpu_seconds
         record["status"] = "ok"
     except (ConfigError, PluginError) as err:
         record["error"] = str(err)
