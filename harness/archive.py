@@ -121,8 +121,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "add":
             if not args.source.exists():
                 raise ArchiveError(f"{args.source}: no such folder")
-            for name, added, there in add(args.source, archive, args.part):
-                print(f"{name}: added {added} run(s), {there} already there")
+            for name, added, there, supplemented in add(args.source, archive, args.part):
+                more = f" ({supplemented} given the metrics measured since)" if supplemented else ""
+                print(f"{name}: added {added} run(s), {there} already there{more}")
             print(f"archive: {archive} ({size_bytes(archive) / 1e6:.1f} MB)")
             return 0
         if args.command == "verify":

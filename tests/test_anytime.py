@@ -168,3 +168,26 @@ def test_the_report_and_its_page_carry_the_arms_anytime_curves(tmp_path, capsys)
     np.testing.assert_allclose(nsga2["hv_median"], np.median([r["hv_median"] for r in runs], axis=0))
     page = (tmp_path / "runs" / "report.html").read_text()
     assert "<h2>Anytime quality</h2>" in page and 'alt="sweep_anytime"' in page
+
+
+def test_a_rerun_with_the_anytime_quality_supplements_the_archived_run_and_replaces_nothing(tmp_path):
+    from harness.results import archive
+    from harness.results.records import run_table
+
+    for flag in (False, True):
+        harness.run("nsga2", problem="zdt1", seed=0, out=tmp_path / f"anytime-{flag}", plot=False, n_iter=3,
+                    anytime=flag)
+    store = tmp_path / "archive"
+    assert archive.add(tmp_path / "anytime-False", store, part="default/zdt1") == [("default/zdt1", 1, 0, 0)]
+    before = archive.read_part(store / "default" / "zdt1")[0]
+    assert archive.add(tmp_path / "anytime-True", store, part="default/zdt1") == [("default/zdt1", 0, 1, 1)]
+    [after] = archive.read_part(store / "default" / "zdt1")
+    fresh = json.loads((tmp_path / "anytime-True" / "record.json").read_text())
+    assert after["metrics"] == {**before["metrics"], **{k: v for k, v in fresh["metrics"].items() if k.startswith("anytime")}}
+    assert after["timings"]["optimizer_s"] == before["timings"]["optimizer_s"]  # the archived run's own, kept
+    np.testing.assert_allclose(run_table(after, "anytime")["hv_median"],
+                               pd.read_csv(tmp_path / "anytime-True" / "anytime.csv")["hv_median"], rtol=1e-6)
+    # idempotent: the supplemented run is there with every metric now
+    assert archive.add(tmp_path / "anytime-True", store, part="default/zdt1") == [("default/zdt1", 0, 1, 0)]
+    info = archive.read_part_file(store / "default" / "zdt1")
+    assert [b.get("supplements", 0) for b in info["batches"]] == [0, 1] and sum(b["runs"] for b in info["batches"]) == 1

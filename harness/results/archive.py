@@ -312,13 +312,19 @@ def _read_part(part_dir: str, stamp: float) -> tuple[dict, ...]:
     import pyarrow.parquet as pq
 
     info = read_part_file(Path(part_dir))
-    records = []
+    records, runs_by_key = [], {}
     for batch in info["batches"]:
         runs = pq.read_table(Path(part_dir) / f"{batch['id']}.runs.parquet").to_pylist()
         for row in runs:
             arm = info["arms"][row["arm"]]
             metrics = {k[2:]: finite(v) for k, v in row.items() if k.startswith("m.") and not _absent(v, k, arm)}
             timings = {k[2:]: finite(v) for k, v in row.items() if k.startswith("t.") and not _absent(v, k, arm)}
+            if batch.get("supplements"):  # metrics measured since: added, the archived ones kept
+                held = runs_by_key.get((row["config_hash"], row["seed"]))
+                if held is not None:
+                    held["metrics"].update({k: v for k, v in metrics.items() if k not in held["metrics"]})
+                    held["timings"].update({k: v for k, v in timings.items() if k not in held["timings"]})
+                continue
             config = {**arm["config"], "seed": row["seed"]}
             records.append({
                 "problem": info["fingerprint"]["problem"], "optimizer": arm["optimizer"], "seed": row["seed"],
@@ -327,6 +333,7 @@ def _read_part(part_dir: str, stamp: float) -> tuple[dict, ...]:
                 "overrides": [*arm["overrides"], f"seed={row['seed']}"], "versions": json.loads(row["versions"]),
                 "finished": row["finished"], "path": part_dir, "archive": info["name"],
             })
+            runs_by_key[(row["config_hash"], row["seed"])] = records[-1]
     return tuple(records)
 
 
@@ -354,7 +361,8 @@ def _same_run(archived: dict, record: dict) -> str:
 
 def add(source: Path, archive: Path | None = None, part: str | None = None) -> list[tuple[str, int, int]]:
     """Add the ok records under ``source`` to the archive, one new batch per part; returns (part, runs added,
-    runs already there) per part. Nothing is written when any part refuses (:class:`ArchiveError`)."""
+    runs already there, of those the runs supplemented: rerun with metrics measured since, which a supplement
+    batch adds) per part. Nothing is written when any part refuses (:class:`ArchiveError`)."""
     import warnings
 
     archive = Path(archive or default_archive())
@@ -370,7 +378,7 @@ def add(source: Path, archive: Path | None = None, part: str | None = None) -> l
         plans = [_plan(archive, name, members) for name, members in sorted(grouped.items())]
         for plan in plans:
             _write(archive, plan)
-    return [(plan["name"], len(plan["new"]), plan["held"]) for plan in plans]
+    return [(plan["name"], len(plan["new"]), plan["held"], len(plan["supplements"])) for plan in plans]
 
 
 def _plan(archive: Path, name: str, records: list[dict]) -> dict:
@@ -389,7 +397,7 @@ def _plan(archive: Path, name: str, records: list[dict]) -> dict:
         print_["varied"] = sorted(set(old["varied"]) | set(print_["varied"]))
         print_["config"] = {k: v for k, v in old["config"].items() if k not in print_["varied"]}
         held = {(r["config_hash"], int(r["seed"])): r for r in read_part(part_dir)}
-    new, seen = [], set()
+    new, supplements, seen = [], [], set()
     for record in sorted(records, key=lambda r: (r["config_hash"], int(r["seed"]))):
         key = (record["config_hash"], int(record["seed"]))
         if key in seen:
@@ -400,24 +408,36 @@ def _plan(archive: Path, name: str, records: list[dict]) -> dict:
             if contradiction:
                 raise ArchiveError(f"{name}: {record['optimizer']} seed {record['seed']} (config {record['config_hash']}, "
                                    f"{record.get('path')}) contradicts the archived run: {contradiction}")
+            if set(record.get("metrics") or {}) - set(held[key]["metrics"]):
+                supplements.append(record)  # the same run with metrics measured since (the anytime quality)
             continue
         if config_hash(record["config"]) != record["config_hash"]:
             raise ArchiveError(f"{record.get('path')}: its config does not hash to its config_hash")
         new.append(record)
     return {"name": name, "dir": part_dir, "info": info, "fingerprint": print_, "new": new,
-            "held": len(seen) - len(new), "settings": settings}
+            "supplements": supplements, "held": len(seen) - len(new), "settings": settings}
 
 
 def _write(archive: Path, plan: dict) -> None:
-    if not plan["new"]:
-        return
-    new, part_dir = plan["new"], plan["dir"]
+    if plan["new"]:
+        _write_batch(plan, plan["new"])
+    if plan["supplements"]:
+        _write_batch(plan, plan["supplements"], supplement=True)
+
+
+def _write_batch(plan: dict, new: list[dict], supplement: bool = False) -> None:
+    """One batch of runs, or with ``supplement`` of archived runs' metrics measured since and of the run tables
+    the part did not keep yet (:func:`_read_part` adds them to the runs; nothing archived is replaced)."""
+    part_dir = plan["dir"]
     part_dir.mkdir(parents=True, exist_ok=True)
-    info = plan["info"] or {"format": FORMAT, "name": plan["name"], "arms": {}, "batches": []}
+    info = plan["info"] = plan["info"] or {"format": FORMAT, "name": plan["name"], "arms": {}, "batches": []}
+    kept = (info.get("declarations") or {}).get("archive") or {}
     batch = f"{len(info['batches']):04d}"
     spec = {}  # the tables any of the new runs declares (a run that scored no anytime call has no anytime table)
     for record in new:
         spec.update({table: columns for table, columns in archive_spec(record).items() if table not in spec})
+    if supplement:
+        spec = {table: columns for table, columns in spec.items() if table not in kept}
     tables = []
     _write_parquet(_runs_table(new), part_dir / f"{batch}.runs.parquet")
     for table, columns in spec.items():
@@ -435,10 +455,11 @@ def _write(archive: Path, plan: dict) -> None:
         for block in ("metrics", "timings"):
             arm[block] = list(dict.fromkeys([*arm[block], *(record.get(block) or {})]))
     declarations = dict(new[-1].get("declarations") or {})
-    declarations["archive"] = spec
+    declarations["archive"] = {**kept, **spec}
     info.update(fingerprint=plan["fingerprint"], declarations=declarations,
                 settings=plan["settings"] or info.get("settings") or {})
-    info["batches"].append({"id": batch, "runs": len(new), "tables": tables})
+    entry = {"id": batch, "runs": 0, "supplements": len(new)} if supplement else {"id": batch, "runs": len(new)}
+    info["batches"].append({**entry, "tables": tables})
     atomic_write_text(part_dir / PART_FILE, json.dumps(info, indent=1, sort_keys=False) + "\n")
 
 
