@@ -191,3 +191,14 @@ def test_a_rerun_with_the_anytime_quality_supplements_the_archived_run_and_repla
     assert archive.add(tmp_path / "anytime-True", store, part="default/zdt1") == [("default/zdt1", 0, 1, 0)]
     info = archive.read_part_file(store / "default" / "zdt1")
     assert [b.get("supplements", 0) for b in info["batches"]] == [0, 1] and sum(b["runs"] for b in info["batches"]) == 1
+
+
+def test_an_older_recording_of_a_supplemented_run_is_the_same_run(tmp_path):
+    from harness.results import archive
+
+    for flag in (True, False):
+        harness.run("nsga2", problem="zdt1", seed=0, out=tmp_path / f"anytime-{flag}", plot=False, n_iter=3,
+                    anytime=flag)
+    store = tmp_path / "archive"
+    archive.add(tmp_path / "anytime-True", store, part="default/zdt1")
+    assert archive.add(tmp_path / "anytime-False", store, part="default/zdt1") == [("default/zdt1", 0, 1, 0)]

@@ -349,10 +349,10 @@ def _absent(value, column: str, arm: dict) -> bool:
 
 # --------------------------------------------------------------------------------------------- add
 def _same_run(archived: dict, record: dict) -> str:
-    """How ``record`` contradicts the archived run of the same config and seed ('' when it does not). A metric the
-    archived run does not have (its arm was recorded before the metric existed, such as the anytime quality) is
-    no contradiction: the rerun is the archived run, and stays as archived."""
-    for name in sorted(archived["metrics"]):
+    """How ``record`` contradicts the archived run of the same config and seed ('' when it does not). A metric
+    only one side has (one of them was recorded before the metric existed, such as the anytime quality) is no
+    contradiction: the two are the same run (a rerun with more of them supplements the archived one)."""
+    for name in sorted(set(archived["metrics"]) & set(record.get("metrics") or {})):
         a, b = finite(archived["metrics"].get(name)), finite((record.get("metrics") or {}).get(name))
         if a != b:
             return f"{name} = {b} here, {a} in the archive"
