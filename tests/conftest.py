@@ -12,6 +12,26 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 
 
+#: one short episode of each archive optimizer with its reference fronts: every compiled kernel runs once
+COMPILE_ALL = """
+import sys, tempfile
+import harness
+with tempfile.TemporaryDirectory() as out:
+    for name in ("ncmogwo", "mopso", "moaoa"):
+        harness.run(name, problem="bearing_only", seed=0, duration=1.0, out=f"{out}/{name}", plot=False)
+"""
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_sessionstart(session):
+    """Compile the numba kernels once, in one process, before any test (or pytest-xdist worker) starts: on a
+    fresh checkout every process that ran a kernel before its cache was written compiled it again, a minute of
+    CPU in the default suite. An xdist worker finds the cache its controller wrote."""
+    if hasattr(session.config, "workerinput") or os.environ.get("HARNESS_SKIP_COMPILE"):
+        return
+    subprocess.run([sys.executable, "-c", COMPILE_ALL], cwd=REPO, env=checkout_env(), capture_output=True, check=False)
+
+
 def checkout_env(env: dict | None = None) -> dict:
     """This process's environment with ``env`` on top, this checkout's packages first on ``PYTHONPATH``
     (whichever checkout the environment has installed), for a ``python -m`` subprocess."""

@@ -1,8 +1,11 @@
 """The benchmark script runs every part and prints its tables (a functional check, not a timed test)."""
 
+import pytest
+
 from harness import bench
 
 
+@pytest.mark.slow  # times every bundled arm: 25 s
 def test_bench_prints_every_part_for_each_arm(capsys):
     assert bench.main(["problem.duration=0.5", "--states", "2", "--repeats", "1", "--episodes", "1", "--sweep-jobs", "2",
                        "--optimizers", "moaoa", "nsga2", "--no-warmup"]) == 0

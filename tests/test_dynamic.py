@@ -149,6 +149,7 @@ def test_bad_values_name_the_key():
         DynamicProblem("df10", n_var=2)
 
 
+@pytest.mark.slow  # a sweep with its figures, 28 s: the done-when sweep of docs/dynamic.md
 def test_sweep_end_to_end(cli):
     """df2, 3 environments, 2 seeds, two optimizers: MIGD with marks in summary.csv, a trace per environment,
     the run and sweep figures; a bad value is one line naming the key."""

@@ -1,8 +1,10 @@
 """The paper's experiments end to end at smoke size: presets under both readings, tables with marks, claims,
 REPRODUCTION.md; and the screening's scores on hand-made records.
 
-The default suite's smoke run gives the library arms (SQP, NSGA-II: nine tenths of its time) one seed and the
-others three; ``-m slow`` runs the whole ``--smoke`` (three seeds every arm) as the README states it."""
+The tests on the smoke run are ``slow`` (its run is two minutes; ``.ci/run`` runs them after the default suite):
+it leaves out the library arms (SQP, NSGA-II: most of its time) and gives the others two seeds;
+``test_the_whole_smoke_reproduction_gives_every_arm_three_seeds`` runs the whole ``--smoke`` (three seeds every
+arm) as the README states it."""
 
 from __future__ import annotations
 
@@ -15,8 +17,9 @@ import pytest
 from problems.bearing_only.paper import scores
 
 
-#: seeds per arm in the default suite's smoke run
-LIBRARY_SEEDS = {"sqp": 1, "nsga2": 1}
+#: seeds per arm in the default suite's smoke run: the library arms', the others'
+LIBRARY_SEEDS = {"sqp": 0, "nsga2": 0}
+SEEDS = 2
 
 
 def _smoke(tmp_path_factory, *args):
@@ -29,7 +32,7 @@ def _smoke(tmp_path_factory, *args):
 
 @pytest.fixture(scope="module")
 def smoke(tmp_path_factory):
-    return _smoke(tmp_path_factory, "--sqp-seeds", str(LIBRARY_SEEDS["sqp"]), "--nsga2-seeds",
+    return _smoke(tmp_path_factory, "--seeds", str(SEEDS), "--sqp-seeds", str(LIBRARY_SEEDS["sqp"]), "--nsga2-seeds",
                   str(LIBRARY_SEEDS["nsga2"]))
 
 
@@ -42,6 +45,7 @@ def test_the_whole_smoke_reproduction_gives_every_arm_three_seeds(tmp_path_facto
         assert set(summary.loc[summary["metric"] == "pos_rmse", "n"]) == {3}
 
 
+@pytest.mark.slow
 def test_smoke_reproduction_succeeds(smoke):
     out, result = smoke
     assert result.returncode == 0, result.stdout + result.stderr
@@ -54,12 +58,13 @@ def test_smoke_reproduction_succeeds(smoke):
     assert text.count("**holds**") + text.count("**does not hold**") + text.count("**not judged**") >= 2 * 10
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("experiment, key, arms", [
     ("table2", "problem.mode", {"open", "closed"}),
     ("table3", "problem.delta", {0.06, 0.08, 0.1}),
     ("fig11", "problem.theta0", {15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0}),
-    ("table5", "optimizer", {"ncmogwo", "mopso", "moaoa", "sqp", "nsga2"}),
-    ("table6", "optimizer", {"ncmogwo", "mopso", "moaoa", "sqp", "nsga2"}),
+    ("table5", "optimizer", {"ncmogwo", "mopso", "moaoa"}),
+    ("table6", "optimizer", {"ncmogwo", "mopso", "moaoa"}),
 ])
 @pytest.mark.parametrize("reading", ["default", "literal"])
 def test_each_preset_writes_its_table_with_marks(smoke, reading, experiment, key, arms):
@@ -68,7 +73,7 @@ def test_each_preset_writes_its_table_with_marks(smoke, reading, experiment, key
     assert set(summary[key]) == arms
     headline = "igd" if experiment == "table6" else "pos_rmse"
     rows = summary[summary["metric"] == headline]
-    expected = rows[key].map(lambda arm: LIBRARY_SEEDS.get(arm, 3)) if key == "optimizer" else 3
+    expected = rows[key].map(lambda arm: LIBRARY_SEEDS.get(arm, SEEDS)) if key == "optimizer" else SEEDS
     assert (rows["n"] == expected).all(), rows[[key, "n"]]
     assert {"p_signed_rank_holm", "a12", "mark"} <= set(summary.columns)
     assert set(summary["mark"].dropna()) <= {"+", "-", "="}
@@ -76,6 +81,7 @@ def test_each_preset_writes_its_table_with_marks(smoke, reading, experiment, key
     assert "\\toprule" in tex and "significantly better" in tex
 
 
+@pytest.mark.slow
 def test_the_literal_reading_is_what_its_preset_says(smoke):
     out, _ = smoke
     record = json.loads(next((out / "literal" / "table2").glob("*/record.json")).read_text())
@@ -84,6 +90,7 @@ def test_the_literal_reading_is_what_its_preset_says(smoke):
         "printed", "compensated", "vector", 1)
 
 
+@pytest.mark.slow
 def test_paper_values_stand_beside_ours(smoke):
     out, _ = smoke
     summary = pd.read_csv(out / "default" / "table5" / "summary.csv")
@@ -175,6 +182,7 @@ def test_the_settle_time_is_when_the_error_stays_under_the_threshold():
     assert np.isnan(settle_time(None))
 
 
+@pytest.mark.slow
 def test_the_convergence_claim_is_judged_from_the_traces(smoke):
     out, _ = smoke
     text = (out / "REPRODUCTION.md").read_text()
@@ -223,6 +231,7 @@ def test_the_step_convergence_claim_is_not_judged_without_anytime_data_and_says_
     assert holds is None and "vs sqp: too few paired runs (1)" in evidence
 
 
+@pytest.mark.slow
 def test_the_step_convergence_claims_are_judged_on_the_smoke_runs(smoke):
     out, _ = smoke
     text = (out / "REPRODUCTION.md").read_text()
