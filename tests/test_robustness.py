@@ -82,12 +82,16 @@ def test_rerun_reruns_a_job_whose_config_changed_in_place(cli):
 
 
 def test_ctrl_c_leaves_only_complete_records_and_the_rerun_finishes(tmp_path):
-    command = [sys.executable, "-m", "harness", *FAKE_ARGS, "optimizer=slow", "-m", "seed=range(8)", "hydra.sweep.dir=s"]
+    # a second a job: the interrupt lands mid-sweep however loaded the machine (at 0.5 s a loaded CI machine once
+    # finished all eight before the signal came)
+    command = [sys.executable, "-m", "harness", *FAKE_ARGS, "optimizer=slow", "optimizer.seconds=1.0", "-m",
+               "seed=range(8)", "hydra.sweep.dir=s"]
     env = checkout_env(FAKE_ENV)
     process = subprocess.Popen(command, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
     while time.time() < deadline and len(list(tmp_path.glob("s/*/record.json"))) < 2:
         time.sleep(0.05)
+    assert process.poll() is None, "the sweep ended before it could be interrupted"
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr[-2000:]
