@@ -87,7 +87,10 @@ def test_ctrl_c_leaves_only_complete_records_and_the_rerun_finishes(tmp_path):
     command = [sys.executable, "-m", "harness", *FAKE_ARGS, "optimizer=slow", "optimizer.seconds=1.0", "-m",
                "seed=range(8)", "hydra.sweep.dir=s"]
     env = checkout_env(FAKE_ENV)
-    process = subprocess.Popen(command, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT at its default in the sweep, as at a terminal: a runner started in the background (nohup, `cmd &`)
+    # hands its children SIGINT ignored, and the sweep would never see the Ctrl-C
+    process = subprocess.Popen(command, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 60
     while time.time() < deadline and len(list(tmp_path.glob("s/*/record.json"))) < 2:
         time.sleep(0.05)
