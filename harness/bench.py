@@ -338,8 +338,9 @@ def sweeps(overrides: list[str], n_jobs: int, rounds: Rounds, scratch: Path) -> 
         f"`hydra/launcher=parallel` (joblib, {cores} workers; N = {small['joblib']} and {n_jobs}), {rounds.repeats} times "
         "each, interleaved; CPU seconds of the whole process tree, median [quartiles]. A job's fixed cost is what a "
         "sweep spends per job besides the jobs' own CPU (their records' `cpu_s`), `((sweep N - its jobs) - (small "
-        "sweep - its jobs)) / (N - small N)`: Hydra's composition (once per job: the harness's sweeper composes a job "
-        "it checks for its launcher), its job set-up, and our task function around `run_job`; "
+        "sweep - its jobs)) / (N - small N)`: Hydra's composition (in this process once per config alike but for the "
+        "seed: the harness's launcher derives the others, joblib's composes every job), its job set-up, and our task "
+        "function around `run_job`; "
         "`bookkeeping` is the job's own CPU outside the problem's run (building, writing records).", "",
         "| launcher | small sweep: CPU s | sweep of N: CPU s | sweep of N: wall s | per-job fixed CPU s outside "
         "the job (Hydra) | bookkeeping CPU s | fixed cost per job, CPU s |",

@@ -91,3 +91,49 @@ def test_the_harness_imports_nothing_private_of_hydra_and_patches_nothing():
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "SAME", out.stdout
+
+
+def _job_files(folder: Path) -> dict[str, str]:
+    """Every job's ``.hydra`` files and record fields, the sweep's folder and id taken out."""
+    found, sweep_id = {}, re.compile(r"(sweep_id\W+)[0-9a-f]{12}")
+    for job in sorted(p for p in folder.iterdir() if (p / ".hydra").is_dir()):
+        for name in ("config.yaml", "hydra.yaml", "overrides.yaml"):
+            found[f"{job.name}/{name}"] = sweep_id.sub(r"\1ID", (job / ".hydra" / name).read_text().replace(
+                str(folder), "SWEEP").replace(f"dir: {folder.name}", "dir: SWEEP").replace(f"dir={folder.name}", "dir=SWEEP"))
+        record = json.loads((job / "record.json").read_text())
+        found[f"{job.name}/record"] = sweep_id.sub(r"\1ID", json.dumps(
+            [record["config_hash"], record["config"], record["metrics"]]))
+    return found
+
+
+def test_jobs_alike_but_for_the_seed_get_the_config_hydra_composes(tmp_path, monkeypatch, capsys):
+    """The launcher derives a job's config from its seed-alike sibling's (harness.running.sweeper.Reseeding)
+    instead of composing it again; the jobs' .hydra files and records are those of composing every job."""
+    from harness.running import sweeper
+
+    monkeypatch.chdir(tmp_path)
+    derived = []
+    derive = sweeper.Reseeding.derive
+
+    def counting(self, template, overrides):
+        cfg = derive(self, template, overrides)
+        derived.append(cfg is not None)
+        return cfg
+
+    def sweep(out):
+        harness.sweep("nsga2", problem="zdt1", seeds=[0, 1, 2, 3], grid={"problem.n_var": [5, 7]}, n_iter=2, out=out)
+
+    monkeypatch.setattr(sweeper.Reseeding, "derive", counting)
+    sweep("derived")
+    assert derived == [True] * 6  # seeds 1-3 of each n_var; seed 0 of each is the sweeper's checked job
+    monkeypatch.setattr(sweeper.Reseeding, "derive", lambda self, template, overrides: None)
+    sweep("composed")
+    assert _job_files(tmp_path / "derived") == _job_files(tmp_path / "composed")
+    assert len(_job_files(tmp_path / "derived")) == 8 * 4
+    # a derivation that differs from Hydra's composition turns it off for the sweep: every job composed
+    monkeypatch.setattr(sweeper.Reseeding, "derive", counting)
+    monkeypatch.setattr(sweeper, "_same_config", lambda a, b: False)
+    derived.clear()
+    sweep("checked")
+    assert derived == [True]
+    assert _job_files(tmp_path / "checked") == _job_files(tmp_path / "composed")

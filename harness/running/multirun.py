@@ -62,6 +62,8 @@ class SweepRun:
     entries: list[dict] = field(default_factory=list)
     summary: Any = None
     prepared: dict[tuple[str, ...], Prepared] = field(default_factory=dict)
+    #: the launcher's :class:`harness.running.sweeper.Reseeding` of this sweep (jobs alike but for the seed)
+    reseeding: Any = None
     progress: Any = None
     _token: Any = None
 
@@ -78,6 +80,7 @@ class SweepRun:
     def __exit__(self, *exc) -> None:
         self.stop_progress()
         self.prepared.clear()
+        self.reseeding = None
         _CURRENT.reset(self._token)
 
     def start(self, config: DictConfig) -> None:
