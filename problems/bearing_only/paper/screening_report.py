@@ -213,7 +213,8 @@ def write_readings(out: Path, stage1, stage1b, stage2, settings: dict, timings: 
         "# The paper's readings, screened against its results",
         "",
         f"Made by `python -m harness.reproduce --readings{' --smoke' if smoke else ''}` ({settings['seeds']} seeds a "
-        f"stage-1 cell, {settings['stage2_seeds']} per stage-2 arm, SQP {settings['sqp_seeds']}); time: "
+        f"stage-1 cell, {settings['stage2_seeds']} per stage-2 arm, SQP {settings['sqp_seeds']}); the sweeps' wall "
+        "time, summed over the study processes that ran them (two processes into one folder each count theirs): "
         + ", ".join(f"{k} {v:.1f} min" for k, v in minutes.items()) + f" (total {sum(minutes.values()):.1f} min).",
         "",
         "Scores (`problems/bearing_only/paper/scores.py`): *numbers* is the mean |ln(ours / paper)| over the "
