@@ -147,8 +147,9 @@ class Reseeding:
         into the job's config)."""
         from harness.config import job_key
 
-        if self.enabled and _seed_position(overrides) is not None:
-            self.templates.setdefault(job_key(overrides), (overrides, copy.deepcopy(cfg)))
+        key = job_key(overrides)
+        if self.enabled and key not in self.templates and _seed_position(overrides) is not None:
+            self.templates[key] = (overrides, copy.deepcopy(cfg))  # one copy a key, not one a composed job
 
     def config(self, overrides: list[str]):
         """``overrides``' job config: derived from its key's template where one is kept, else composed."""
