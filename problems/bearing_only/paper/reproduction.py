@@ -19,6 +19,7 @@ from harness.config import compose
 from harness.report.cells import MISSING, centre_spread, reference_cell
 from problems.bearing_only.paper.claims import RULE, Claim, experiment_claims
 from problems.bearing_only.paper.discussion import discussion_section
+from problems.bearing_only.paper.earlier import changes_section, load
 from problems.bearing_only.paper.runs import StudyRuns
 
 EXPERIMENTS = ("table2", "table3", "fig11", "table5", "table6")
@@ -207,6 +208,7 @@ def write_reproduction(out: Path, directories: list[str], timings: dict[str, flo
         "",
         f"## The claims under each reading", "", f"Rule: a difference holds when it is {RULE}.", "",
         *claims_table(claims, readings), "",
+        *changes_section(claims, readings, None if settings["smoke"] else load()),
     ]
     path = out / "REPRODUCTION.md"
     path.write_text("\n".join(header + [discussion_section(runs, readings)] + sections), encoding="utf-8")
