@@ -145,8 +145,9 @@ def main(argv: list[str] | None = None) -> int:
             varied = f", varies {', '.join(print_['varied'])}" if print_["varied"] else ""
             print(f"{info['name']}: problem {print_['problem']} version {print_['version']}{varied}; "
                   f"{sum(b['runs'] for b in info['batches'])} runs in {len(info['batches'])} batch(es)")
-            for label, seeds in holdings(part_dir).items():
-                print(f"  {label}: {seed_text(seeds)}")
+            for label, (seeds, cpu_s) in holdings(part_dir).items():
+                cost = f"; {cpu_s:.3g} s of CPU a run (median)" if cpu_s == cpu_s else ""
+                print(f"  {label}: {seed_text(seeds)}{cost}")
         print(f"archive: {archive} ({size_bytes(archive) / 1e6:.1f} MB)")
         return 0
     except ArchiveError as err:

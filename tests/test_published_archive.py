@@ -42,7 +42,9 @@ def test_add_is_idempotent_and_list_names_the_part(archived, sweep, capsys):
     assert command.main(["--archive", str(archived), "list"]) == 0
     listing = capsys.readouterr().out
     assert "default/table5: problem bearing_only version 1; 4 runs in 1 batch(es)" in listing
-    assert "  mopso: 2 (0-1)" in listing and "  ncmogwo: 2 (0-1)" in listing
+    assert "  mopso: 2 (0-1); " in listing and "  ncmogwo: 2 (0-1); " in listing
+    cpu = [r["timings"]["cpu_s"] for r in read_records(sweep / "sweep") if r["optimizer"] == "mopso"]
+    assert f"  mopso: 2 (0-1); {np.median(cpu):.3g} s of CPU a run (median)" in listing
 
 
 def test_archived_runs_read_back_as_their_records(archived, sweep):

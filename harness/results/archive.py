@@ -484,13 +484,18 @@ def arm_label(record: dict, varied: list[str] | tuple = ()) -> str:
     return " ".join([record["optimizer"], *own])
 
 
-def holdings(part_dir: Path) -> dict[str, list[int]]:
-    """Per arm (its label: the optimizer and its own overrides), the seeds the part holds."""
+def holdings(part_dir: Path) -> dict[str, tuple[list[int], float]]:
+    """Per arm (its label: the optimizer and its own overrides), the seeds the part holds and the median CPU
+    seconds of its runs (``timings.cpu_s``, NaN when none recorded it): what rerunning the arm would cost."""
     info = read_part_file(part_dir)
     seeds: dict[str, set[int]] = {}
+    cpu: dict[str, list[float]] = {}
     for record in read_part(part_dir):
-        seeds.setdefault(arm_label(record, info["fingerprint"]["varied"]), set()).add(int(record["seed"]))
-    return {label: sorted(s) for label, s in sorted(seeds.items())}
+        label = arm_label(record, info["fingerprint"]["varied"])
+        seeds.setdefault(label, set()).add(int(record["seed"]))
+        cpu.setdefault(label, []).append((record.get("timings") or {}).get("cpu_s", np.nan))
+    return {label: (sorted(s), float(np.nanmedian(cpu[label])) if np.isfinite(cpu[label]).any() else np.nan)
+            for label, s in sorted(seeds.items())}
 
 
 def seed_text(seeds: list[int]) -> str:
