@@ -159,13 +159,44 @@ def test_verify_reruns_archived_runs_identically(archived, capsys):
 def test_the_study_skips_the_seeds_the_archive_holds(archived):
     from harness.running.study import Sweep, archived_seeds
 
-    held, note = archived_seeds(Sweep("table5", "default/table5", ("optimizer=mopso",), 3), list(SHORT), archived)
-    assert (held, note) == ({0, 1}, None)
-    held, note = archived_seeds(Sweep("table5", "default/table5", ("optimizer=mopso,sqp",), 2), list(SHORT), archived)
-    assert held == set()  # sqp is not archived
-    held, note = archived_seeds(Sweep("table5", "default/table5", ("optimizer=mopso",), 2), ["problem.duration=3"],
-                                archived)
+    held, short, note = archived_seeds(Sweep("table5", "default/table5", ("optimizer=mopso",), 3), list(SHORT), archived)
+    assert (held, short, note) == ({0, 1}, set(), None)
+    held, short, note = archived_seeds(Sweep("table5", "default/table5", ("optimizer=mopso,sqp",), 2), list(SHORT),
+                                       archived)
+    assert held == set() == short  # sqp is not archived
+    held, short, note = archived_seeds(Sweep("table5", "default/table5", ("optimizer=mopso",), 2),
+                                       ["problem.duration=3"], archived)
     assert held == set() and "problem.duration = 3" in note
+
+
+def test_the_study_reruns_last_the_archived_seeds_without_the_metrics_measured_since(sweep, tmp_path, monkeypatch):
+    """A run archived before a metric existed (seed 1 of mopso here, in a batch of its own without its anytime
+    quality) is held but short: the study runs it again after the seeds the archive lacks, and the rerun
+    supplements it."""
+    from harness.running.study import Sweep, archived_seeds
+    from problems.bearing_only.paper import study
+
+    def run_of(folder, optimizer, seed):
+        return next((p, r) for p in folder.rglob("record.json") for r in [json.loads(p.read_text())]
+                    if r["optimizer"] == optimizer and r["seed"] == seed)
+
+    early, rest = (shutil.copytree(sweep / "sweep", tmp_path / name) for name in ("early", "rest"))
+    path, record = run_of(early, "mopso", 1)
+    for other in [p for p in early.rglob("record.json") if p != path]:
+        shutil.rmtree(other.parent)
+    record["metrics"] = {k: v for k, v in record["metrics"].items() if not k.startswith("anytime_")}
+    assert len(record["metrics"]) < len(run_of(rest, "mopso", 1)[1]["metrics"])
+    path.write_text(json.dumps(record))
+    shutil.rmtree(run_of(rest, "mopso", 1)[0].parent)
+    archive = tmp_path / "archive"
+    for folder in (early, rest):
+        assert command.main(["--archive", str(archive), "add", str(folder)]) == 0
+    mopso = Sweep("table5", "default/table5", ("optimizer=mopso",), 4)
+    assert archived_seeds(mopso, list(SHORT), archive) == ({0}, {1}, None)
+    monkeypatch.setattr(study, "archived_seeds", lambda sweep, extra: archived_seeds(sweep, extra, archive))
+    assert study._unarchived(mopso, list(SHORT)).only_seeds == (2, 3, 1)
+    assert command.main(["--archive", str(archive), "add", str(sweep / "sweep")]) == 0  # the rerun, complete
+    assert archived_seeds(mopso, list(SHORT), archive) == ({0, 1}, set(), None)
 
 
 def test_a_chunked_study_advances_every_sweep_in_rounds():

@@ -104,10 +104,13 @@ def run_sweeps(sweeps: list[Sweep], out: Path, jobs: int, extra: list[str]) -> t
     return total, failures
 
 
-def archived_seeds(sweep: Sweep, extra: list[str] = (), archive: Path | None = None) -> tuple[set[int], str | None]:
+def archived_seeds(sweep: Sweep, extra: list[str] = (),
+                   archive: Path | None = None) -> tuple[set[int], set[int], str | None]:
     """The seeds of ``range(sweep.seeds)`` all of whose jobs the archive's part ``<reading>/<experiment>`` holds
-    (:mod:`harness.results.archive`), and a note when that part ran another problem than the sweep would now (its
-    runs are then not counted: they are run again)."""
+    (:mod:`harness.results.archive`); of the others, those whose jobs are all archived but some without a metric
+    that other runs of the same arm have (recorded before it was measured, such as the anytime quality: a rerun
+    supplements them); and a note when that part ran another problem than the sweep would now (its runs are then
+    not counted: they are run again)."""
     from hydra.utils import get_class
     from omegaconf import OmegaConf
 
@@ -131,11 +134,20 @@ def archived_seeds(sweep: Sweep, extra: list[str] = (), archive: Path | None = N
            "declarations": {"version": getattr(get_class(first.problem._target_), "version", None)}}
     difference = differences(info["fingerprint"], [now], "now", f"in archive part {info['name']}")
     if difference:
-        return set(), f"{sweep.directory}: the archived runs are not reused ({difference})"
-    held = {frozenset(r["overrides"]) for r in read_part(path)}
-    missing = {int(o.split("=", 1)[1]) for job in jobs if frozenset([preset, *job]) not in held
-               for o in job if o.startswith("seed=")}
-    return set(range(sweep.seeds)) - missing, None
+        return set(), set(), f"{sweep.directory}: the archived runs are not reused ({difference})"
+    def arm(run: frozenset) -> frozenset:  # a run's overrides but its seed
+        return frozenset(o for o in run if not o.startswith("seed="))
+
+    metrics: dict[frozenset, set[str]] = {}  # per archived run, and per arm the union over its runs
+    for record in read_part(path):
+        run = frozenset(record["overrides"])
+        metrics[run] = set(record["metrics"])
+        metrics.setdefault(arm(run), set()).update(record["metrics"])
+    runs = [(int(next(o for o in job if o.startswith("seed=")).split("=", 1)[1]), frozenset([preset, *job]))
+            for job in jobs]
+    missing = {seed for seed, run in runs if run not in metrics}
+    short = {seed for seed, run in runs if run in metrics and metrics[arm(run)] - metrics[run]} - missing
+    return set(range(sweep.seeds)) - missing - short, short, None
 
 
 def finish(path: Path, publish, failures: list[str], out: Path, repo: Path) -> int:

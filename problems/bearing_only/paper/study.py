@@ -71,15 +71,18 @@ def parser() -> argparse.ArgumentParser:
 
 
 def _unarchived(sweep: Sweep, extra: list[str]) -> Sweep:
-    """``sweep`` limited to the seeds the archive does not hold yet (the archived runs are read by the report)."""
-    held, note = archived_seeds(sweep, extra)
+    """``sweep`` limited to the seeds the archive does not hold yet (the archived runs are read by the report), then
+    those it holds without the metrics measured since (their reruns supplement them)."""
+    held, short, note = archived_seeds(sweep, extra)
     if note:
         print(f"note: {note}", flush=True)
-    if not held:
+    if not held and not short:
         return sweep
-    print(f"{sweep.directory} ({' '.join(sweep.overrides) or 'all arms'}): {len(held)} of {sweep.seeds} seeds archived",
-          flush=True)
-    return replace(sweep, only_seeds=tuple(s for s in range(sweep.seeds) if s not in held))
+    rerun = f" ({len(short)} of them without metrics measured since: rerun last, to supplement them)" if short else ""
+    print(f"{sweep.directory} ({' '.join(sweep.overrides) or 'all arms'}): {len(held) + len(short)} of {sweep.seeds} "
+          f"seeds archived{rerun}", flush=True)
+    new = [s for s in range(sweep.seeds) if s not in held and s not in short]
+    return replace(sweep, only_seeds=tuple(new + sorted(short)))
 
 
 def main(argv: list[str] | None = None) -> int:
