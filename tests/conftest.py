@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import harness  # noqa: F401 - first: pins the kernels numpy and OpenBLAS pick before they load (harness.running.numerics)
+
 import os
 import subprocess
 import sys

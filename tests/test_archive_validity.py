@@ -1,8 +1,9 @@
 """The committed archive of published runs (results/archive) still describes the code: archived runs, rerun
-from their overrides, give the archived metrics. Bit for bit where numpy's float64 math is the C library's (as
-on the machines the archive was made on, checked as the step-kernel test does); elsewhere the headline metrics
-within 5 % (a closed loop drifts once one discrete choice flips). An undeclared change of the problem's
-behaviour fails here; a declared one (a new ``version``) is reported as stale until the archive has new runs."""
+from their overrides, give the archived metrics. Bit for bit where the kernels are pinned (harness.running.numerics:
+numpy and OpenBLAS on their AVX2 kernels, as on the machines the archive was made on: every x86-64 CPU with AVX2);
+elsewhere the headline metrics within 5 % (a closed loop drifts once one discrete choice flips). An undeclared
+change of the problem's behaviour fails here; a declared one (a new ``version``) is reported as stale until the
+archive has new runs."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import pytest
 
 from harness import archive as command
 from harness.results import archive as store
-from tests.bearing_only.test_step_kernels import numpy_is_libm
+from harness.running.numerics import pinned
 from tests.conftest import REPO
 
 ARCHIVE = REPO / "results" / "archive"
@@ -21,7 +22,7 @@ RTOL = 0.05
 
 
 def _check(part: str, **which) -> None:
-    expected = {"identical"} if numpy_is_libm() else {"identical", "close"}
+    expected = {"identical"} if pinned() else {"identical", "close"}
     results = list(command.verify(ARCHIVE / part, rtol=RTOL, **which))
     assert results, f"{part}: no archived run of {which}"
     bad = [f"{arm} seed {seed}: {verdict} ({detail})" for arm, seed, verdict, detail in results if verdict not in expected]
@@ -32,13 +33,30 @@ def test_the_archive_holds_parts():
     assert PARTS, f"no archive parts under {ARCHIVE}"
 
 
-@pytest.mark.parametrize("part", PARTS)
+#: the study's parts, and the short runs of the library arms kept to check them at a CI's cost (docs/archive.md)
+SHORT = [p for p in PARTS if p.endswith("-short")]
+STUDY = [p for p in PARTS if p not in SHORT]
+
+
+@pytest.mark.parametrize("part", STUDY)
 def test_one_archived_run_of_each_part_reruns_as_archived(part):
     _check(part, seeds=1, arms=CHEAP, max_arms=1)
 
 
+@pytest.mark.skipif(not pinned(), reason="a 2-s flight on other kernels is not within 5 %: only bit for bit holds")
+@pytest.mark.parametrize("part", SHORT)
+def test_a_short_run_of_each_library_arm_reruns_as_archived(part):
+    """SQP's and NSGA-II's 2-s runs: a changed library, other kernels or a BLAS on more threads (which give SQP
+    other last bits, harness/running/numerics.py) fail here and not only in the slow full-length reruns."""
+    _check(part, seeds=1, arms=LIBRARY)
+
+
+def test_the_archive_holds_short_runs_of_the_library_arms():
+    assert SHORT and {arm.split()[0] for p in SHORT for arm in store.holdings(ARCHIVE / p)} >= set(LIBRARY)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("part", PARTS)
+@pytest.mark.parametrize("part", STUDY)
 def test_every_cheap_arm_reruns_as_archived(part):
     _check(part, seeds=2, arms=CHEAP)
 

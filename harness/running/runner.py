@@ -23,7 +23,7 @@ from harness.api import NullProgress, declarations
 from harness.running.locks import describe
 from harness.checks import ConfigError
 from harness.running.measure import MeasuredOptimizer, PluginError, supports_warm_start
-from harness.running.threads import one_thread
+from harness.running.numerics import kernels, one_thread
 from harness.results.records import (
     OMITTED_AT_DEFAULT, atomic_write_csv, config_hash, headline_names, read_record, versions, write_record,
 )
@@ -186,7 +186,7 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
         "config": config,
         "config_hash": config_hash(config),
         "overrides": list(spec.overrides),
-        "versions": versions(),
+        "versions": dict(versions()),
     }
     start, start_cpu = time.perf_counter(), time.process_time()
     try:
@@ -202,7 +202,7 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
         measured = MeasuredOptimizer(optimizer, optimizer_rng, name=spec.optimizer_name,
                                      warm_start=bool(cfg.get("warm_start", False)), anytime=recorder)
         run_start, run_start_cpu = time.perf_counter(), time.process_time()
-        with one_thread():  # results independent of the machine's cores (harness.running.threads)
+        with one_thread():  # results independent of the machine's cores (harness.running.numerics)
             result = problem.run(measured, problem_rng, progress or NullProgress())
         anytime_metrics, anytime_table = recorder.summary() if recorder is not None else ({}, None)
         run_seconds, run_cpu = time.perf_counter() - run_start, time.process_time() - run_start_cpu
@@ -227,6 +227,7 @@ def run_job(cfg: DictConfig, spec: JobSpec, progress=None, optimizer=None, probl
     record["timings"]["wall_s"] = time.perf_counter() - start
     record["timings"]["cpu_s"] = time.process_time() - start_cpu  # this process's CPU seconds for the job
     record["finished"] = time.time()
+    record["versions"]["kernels"] = kernels()  # after the run, which may have loaded another BLAS (scipy's)
     write_record(spec.output_dir, record)
     return record
 

@@ -7,8 +7,8 @@ Why: an optimizer that evaluates a point or a finite-difference stencil at a tim
 arithmetic. The kernel performs the very operations of :func:`.kinematics.unit_speed_step` and
 :meth:`.step_problem.StepProblem.objectives`, in the same order, with the same libm functions and no
 fast-math, so its results are bit for bit numpy's wherever numpy's float64 sin, cos, arctan2 and hypot are the
-C library's, as on x86-64 without AVX-512 (numpy's own SIMD versions, SVML on AVX-512 CPUs, may differ in the
-last bits; ``tests/bearing_only/test_step_kernels.py`` checks which and holds the forms to that). The numpy
+C library's, as on every x86-64 CPU with AVX2 once the harness has pinned numpy's kernels (its own AVX-512
+versions, which the harness turns off, may differ in the last bits; docs/archive.md, "Validity"; ``tests/bearing_only/test_step_kernels.py`` checks which and holds the forms to that). The numpy
 form (``StepProblem.evaluate_numpy``) stays the one the reference-front grid broadcasts over.
 """
 

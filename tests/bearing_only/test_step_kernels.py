@@ -1,8 +1,9 @@
 """The compiled step evaluation is numpy's objectives bit for bit, whatever the batch, integrator or horizon.
 
-Bit for bit where numpy's float64 sin, cos, arctan2 and hypot are the C library's, as on x86-64 without
-AVX-512 (the kernel calls the C library's); where numpy has SIMD versions of its own (SVML on AVX-512 CPUs)
-they may differ in the last bits, and the two forms are then held to a few ulps.
+Bit for bit where numpy's float64 sin, cos, arctan2 and hypot are the C library's, as on every x86-64 CPU with
+AVX2 once harness has pinned numpy's kernels (harness.running.numerics; the kernel calls the C library's); where
+numpy runs SIMD versions of its own (its AVX-512 ones, unpinned) they may differ in the last bits, and the two
+forms are then held to a few ulps.
 """
 
 import ctypes
