@@ -28,6 +28,7 @@ def test_joblib_launcher(cli):
     _check_sweep(cli, cli(*SWEEP, "hydra/launcher=parallel", "hydra.launcher.n_jobs=2"))
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_submitit_local_launcher(cli):
     _check_sweep(cli, cli(*SWEEP, "hydra/launcher=local_processes"))
 

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from harness.testing import check_optimizer
 
@@ -41,6 +42,7 @@ def test_route_b_own_config_dir_and_module_on_pythonpath(cli):
     assert record["metrics"]["n_evals"] == 100
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_route_c_installed_package_with_a_search_path_plugin(cli, tmp_path):
     source = tmp_path / "src"
     shutil.copytree(EXAMPLE, source)

@@ -128,7 +128,7 @@ def test_a_live_claim_is_named_and_a_dead_ones_is_taken_over(tmp_path):
     assert not (tmp_path / locks.CLAIM_NAME).exists()
 
 
-@pytest.mark.parametrize("mask, mode", [(0o022, 0o644), (0o077, 0o600)])
+@pytest.mark.parametrize("mask, mode", [(0o022, 0o644), pytest.param(0o077, 0o600, marks=pytest.mark.slow)])
 def test_files_follow_the_umask_and_the_log_holds_the_job_line(cli, mask, mode):
     old = os.umask(mask)
     try:

@@ -5,6 +5,7 @@ track stays at or above it within its Monte Carlo error. The old bound (with the
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from problems.bearing_only.crlb import PosteriorCRLB
 from problems.bearing_only.ekf import BearingBiasEKF
@@ -43,6 +44,7 @@ def _monte_carlo(problem: BearingOnlyProblem, runs: int = RUNS):
     return rmse, bound(np.zeros_like(problem.Q)), bound(problem.Q)
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_the_static_truth_bound_holds_for_an_ekf_started_from_the_prior():
     problem = BearingOnlyProblem(x0="random", prior="radians")
     rmse, bound, with_q = _monte_carlo(problem)

@@ -64,6 +64,7 @@ def test_bad_values_name_the_key(key, value, message):
         BearingTrackingProblem(**{key: value})
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_command_line_flies_tracks_and_sweeps(cli):
     """The default run (NCMOGWOA, seed 0, 100 s) through ``python -m harness problem=bearing_tracking``: it tracks and
     draws its figure; a two-seed sweep of two optimizers writes its tables; a bad value is one line."""
