@@ -11,6 +11,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import harness
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -22,6 +24,7 @@ def _records(folder: Path) -> dict[str, dict]:
     return {p.parent.name: json.loads(p.read_text()) for p in sorted(folder.glob("*/record.json"))}
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_the_command_line_and_harness_sweep_run_the_same_sweep(cli, monkeypatch, capsys):
     monkeypatch.chdir(cli.cwd)
     args = ("problem=zdt1", "optimizer=nsga2", "optimizer.n_iter=2", "-m", "problem.n_var=5,10", "seed=0,1")
@@ -106,6 +109,7 @@ def _job_files(folder: Path) -> dict[str, str]:
     return found
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_jobs_alike_but_for_the_seed_get_the_config_hydra_composes(tmp_path, monkeypatch, capsys):
     """The launcher derives a job's config from its seed-alike sibling's (harness.running.sweeper.Reseeding)
     instead of composing it again; the jobs' .hydra files and records are those of composing every job."""

@@ -63,6 +63,7 @@ PROBLEM_EXAMPLE = Path(__file__).resolve().parent.parent / "docs" / "examples" /
 HARNESS = Path(__file__).resolve().parent.parent / "harness"
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_a_problem_from_its_own_folder_gets_tables_marks_reference_and_figures(cli, tmp_path):
     """The problem counterpart of route b: a problem package outside the repo's packages, declaring a headline
     metric whose direction is max, a run figure and reference values; nothing under harness/ names it."""

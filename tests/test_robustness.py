@@ -81,6 +81,7 @@ def test_rerun_reruns_a_job_whose_config_changed_in_place(cli):
     assert _records(cli.cwd / "s")["job"]["metrics"]["n_evals"] == 400
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_ctrl_c_leaves_only_complete_records_and_the_rerun_finishes(tmp_path):
     # a second a job: the interrupt lands mid-sweep however loaded the machine (at 0.5 s a loaded CI machine once
     # finished all eight before the signal came)

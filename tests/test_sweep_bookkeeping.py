@@ -31,6 +31,7 @@ def _summary(stdout: str) -> tuple[int, int, int, int]:
     return tuple(int(g) for g in found.groups())
 
 
+@pytest.mark.slow  # over 10 s on 2 cores: keeps the default suite under 5 minutes
 def test_a_reused_folder_counts_this_sweeps_jobs_and_splits_the_configs(cli):
     first = cli(*FAKE, "optimizer=fails_on_seed", "-m", "seed=range(4)", "hydra.sweep.dir=s", env=FAKE_ENV)
     assert first.returncode == 1 and _summary(first.stdout) == (4, 3, 0, 1)
