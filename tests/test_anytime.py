@@ -193,6 +193,30 @@ def test_a_rerun_with_the_anytime_quality_supplements_the_archived_run_and_repla
     assert [b.get("supplements", 0) for b in info["batches"]] == [0, 1] and sum(b["runs"] for b in info["batches"]) == 1
 
 
+def test_a_supplement_keeps_the_anytime_table_in_a_part_that_holds_others_already(tmp_path):
+    # the part declares the anytime table (seed 1 has one) before seed 0's rerun supplements it
+    from harness.results import archive
+    from harness.results.records import run_table
+
+    for seed, flag in ((1, True), (0, False), (0, True)):
+        harness.run("nsga2", problem="zdt1", seed=seed, out=tmp_path / f"s{seed}-{flag}", plot=False, n_iter=3,
+                    anytime=flag)
+    store = tmp_path / "archive"
+    for folder in ("s1-True", "s0-False"):
+        archive.add(tmp_path / folder, store, part="default/zdt1")
+    assert run_table(_archived(store, 0), "anytime") is None
+    assert archive.add(tmp_path / "s0-True", store, part="default/zdt1") == [("default/zdt1", 0, 1, 1)]
+    np.testing.assert_allclose(run_table(_archived(store, 0), "anytime")["hv_median"],
+                               pd.read_csv(tmp_path / "s0-True" / "anytime.csv")["hv_median"], rtol=1e-6)
+    assert archive.add(tmp_path / "s0-True", store, part="default/zdt1") == [("default/zdt1", 0, 1, 0)]
+
+
+def _archived(store, seed):
+    from harness.results import archive
+
+    return next(r for r in archive.read_part(store / "default" / "zdt1") if r["seed"] == seed)
+
+
 def test_an_older_recording_of_a_supplemented_run_is_the_same_run(tmp_path):
     from harness.results import archive
 

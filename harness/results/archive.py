@@ -408,14 +408,28 @@ def _plan(archive: Path, name: str, records: list[dict]) -> dict:
             if contradiction:
                 raise ArchiveError(f"{name}: {record['optimizer']} seed {record['seed']} (config {record['config_hash']}, "
                                    f"{record.get('path')}) contradicts the archived run: {contradiction}")
-            if set(record.get("metrics") or {}) - set(held[key]["metrics"]):
-                supplements.append(record)  # the same run with metrics measured since (the anytime quality)
+            if set(record.get("metrics") or {}) - set(held[key]["metrics"]) or _tables_lacking(part_dir, [record]):
+                supplements.append(record)  # the same run with metrics or tables measured since (the anytime quality)
             continue
         if config_hash(record["config"]) != record["config_hash"]:
             raise ArchiveError(f"{record.get('path')}: its config does not hash to its config_hash")
         new.append(record)
     return {"name": name, "dir": part_dir, "info": info, "fingerprint": print_, "new": new,
             "supplements": supplements, "held": len(seen) - len(new), "settings": settings}
+
+
+def _tables_lacking(part_dir: Path, records: list[dict]) -> dict[str, list[dict]]:
+    """Per table that any of ``records`` has, those of them whose archived run in ``part_dir`` has none (runs
+    archived before the table existed)."""
+    from harness.results.records import run_table
+
+    lacking: dict[str, list[dict]] = {}
+    for record in records:
+        for table in archive_spec(record):
+            if part_table(part_dir, record["config_hash"], record["seed"], table) is None \
+                    and run_table(record, table) is not None:
+                lacking.setdefault(table, []).append(record)
+    return lacking
 
 
 def _write(archive: Path, plan: dict) -> None:
@@ -427,7 +441,7 @@ def _write(archive: Path, plan: dict) -> None:
 
 def _write_batch(plan: dict, new: list[dict], supplement: bool = False) -> None:
     """One batch of runs, or with ``supplement`` of archived runs' metrics measured since and of the run tables
-    the part did not keep yet (:func:`_read_part` adds them to the runs; nothing archived is replaced)."""
+    their archived recordings lack (:func:`_read_part` adds them to the runs; nothing archived is replaced)."""
     part_dir = plan["dir"]
     part_dir.mkdir(parents=True, exist_ok=True)
     info = plan["info"] = plan["info"] or {"format": FORMAT, "name": plan["name"], "arms": {}, "batches": []}
@@ -436,12 +450,12 @@ def _write_batch(plan: dict, new: list[dict], supplement: bool = False) -> None:
     spec = {}  # the tables any of the new runs declares (a run that scored no anytime call has no anytime table)
     for record in new:
         spec.update({table: columns for table, columns in archive_spec(record).items() if table not in spec})
-    if supplement:
-        spec = {table: columns for table, columns in spec.items() if table not in kept}
+    # a supplement writes a table only for the runs whose archived recording lacks it
+    lacking = _tables_lacking(part_dir, new) if supplement else {table: new for table in spec}
     tables = []
     _write_parquet(_runs_table(new), part_dir / f"{batch}.runs.parquet")
     for table, columns in spec.items():
-        arrays = _run_table_arrays(new, table, columns)
+        arrays = _run_table_arrays(lacking[table], table, columns) if lacking.get(table) else None
         if arrays is not None:
             _write_parquet(arrays, part_dir / f"{batch}.{table}.parquet")
             tables.append(table)
