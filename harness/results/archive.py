@@ -397,7 +397,7 @@ def _plan(archive: Path, name: str, records: list[dict]) -> dict:
         print_["varied"] = sorted(set(old["varied"]) | set(print_["varied"]))
         print_["config"] = {k: v for k, v in old["config"].items() if k not in print_["varied"]}
         held = {(r["config_hash"], int(r["seed"])): r for r in read_part(part_dir)}
-    new, supplements, seen = [], [], set()
+    new, supplements, seen, lacking = [], [], set(), {}
     for record in sorted(records, key=lambda r: (r["config_hash"], int(r["seed"]))):
         key = (record["config_hash"], int(record["seed"]))
         if key in seen:
@@ -408,14 +408,17 @@ def _plan(archive: Path, name: str, records: list[dict]) -> dict:
             if contradiction:
                 raise ArchiveError(f"{name}: {record['optimizer']} seed {record['seed']} (config {record['config_hash']}, "
                                    f"{record.get('path')}) contradicts the archived run: {contradiction}")
-            if set(record.get("metrics") or {}) - set(held[key]["metrics"]) or _tables_lacking(part_dir, [record]):
+            missing = _tables_lacking(part_dir, [record])
+            if set(record.get("metrics") or {}) - set(held[key]["metrics"]) or missing:
                 supplements.append(record)  # the same run with metrics or tables measured since (the anytime quality)
+                for table, runs in missing.items():
+                    lacking.setdefault(table, []).extend(runs)
             continue
         if config_hash(record["config"]) != record["config_hash"]:
             raise ArchiveError(f"{record.get('path')}: its config does not hash to its config_hash")
         new.append(record)
     return {"name": name, "dir": part_dir, "info": info, "fingerprint": print_, "new": new,
-            "supplements": supplements, "held": len(seen) - len(new), "settings": settings}
+            "supplements": supplements, "lacking": lacking, "held": len(seen) - len(new), "settings": settings}
 
 
 def _tables_lacking(part_dir: Path, records: list[dict]) -> dict[str, list[dict]]:
@@ -451,7 +454,7 @@ def _write_batch(plan: dict, new: list[dict], supplement: bool = False) -> None:
     for record in new:
         spec.update({table: columns for table, columns in archive_spec(record).items() if table not in spec})
     # a supplement writes a table only for the runs whose archived recording lacks it
-    lacking = _tables_lacking(part_dir, new) if supplement else {table: new for table in spec}
+    lacking = plan["lacking"] if supplement else {table: new for table in spec}
     tables = []
     _write_parquet(_runs_table(new), part_dir / f"{batch}.runs.parquet")
     for table, columns in spec.items():
