@@ -156,6 +156,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
+    import signal
     import sys
 
+    if hasattr(signal, "SIGPIPE"):  # `... | head` ends the listing quietly, as it does any Unix tool's
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     sys.exit(main())

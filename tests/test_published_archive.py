@@ -4,7 +4,11 @@ stale problems; archived runs read back as their records; a comparison joins the
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import signal
+import subprocess
+import sys
 
 import numpy as np
 import pandas as pd
@@ -13,7 +17,7 @@ import pytest
 from harness import archive as command
 from harness.results import archive as store
 from harness.results.records import read_records, run_table
-from tests.conftest import run_cli
+from tests.conftest import checkout_env, run_cli
 
 SHORT = ("problem.duration=2", "problem.front_every=10")
 
@@ -45,6 +49,22 @@ def test_add_is_idempotent_and_list_names_the_part(archived, sweep, capsys):
     assert "  mopso: 2 (0-1); " in listing and "  ncmogwo: 2 (0-1); " in listing
     cpu = [r["timings"]["cpu_s"] for r in read_records(sweep / "sweep") if r["optimizer"] == "mopso"]
     assert f"  mopso: 2 (0-1); {np.median(cpu):.3g} s of CPU a run (median)" in listing
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGPIPE"), reason="no SIGPIPE on this platform")
+@pytest.mark.parametrize("module, args", [("harness.archive", ["list"]),
+                                          ("harness.report", ["default/table5", "--out", "report"])])
+def test_output_piped_into_a_reader_that_stopped_ends_without_a_traceback(archived, tmp_path, module, args):
+    """``archive list | head -1``: the reader is gone before the output ends (here, before it starts)."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        done = subprocess.run([sys.executable, "-m", module, *args], stdout=write_end, stderr=subprocess.PIPE,
+                              text=True, cwd=tmp_path, env=checkout_env({"HARNESS_ARCHIVE": str(archived)}),
+                              timeout=120)
+    finally:
+        os.close(write_end)
+    assert done.stderr == "" and done.returncode == -signal.SIGPIPE
 
 
 def test_archived_runs_read_back_as_their_records(archived, sweep):

@@ -173,4 +173,8 @@ def _ranking(records: list[dict], args):
 
 
 if __name__ == "__main__":
+    import signal
+
+    if hasattr(signal, "SIGPIPE"):  # `... | head` ends the listing quietly, as it does any Unix tool's
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     sys.exit(main())
