@@ -131,3 +131,23 @@ def test_a_problem_that_declares_no_metrics_shows_its_own_in_the_default_tables(
     assert "spread=" in out.stdout and "miss=" in out.stdout  # on the job lines
     summary = pd.read_csv(cli.cwd / "s" / "summary.csv")
     assert {"spread", "miss"} <= set(summary["metric"])
+
+
+def test_a_plugin_from_its_own_folder_is_reported_against_every_archived_arm_of_table5(cli):
+    """The use the archive is for: only the new arm runs (full length: a changed problem value is refused), and
+    the report pairs it seed by seed with the five arms of the committed archive. About 12 s on 2 cores, kept in
+    the default suite all the same: it is the one check that the committed archive serves its main use."""
+    conf = cli.cwd / "myconf" / "optimizer"
+    conf.mkdir(parents=True)
+    shutil.copy(EXAMPLE / "my_optimizers" / "conf" / "optimizer" / "mutation_search.yaml", conf / "mine.yaml")
+    env = {"PYTHONPATH": str(EXAMPLE)}
+    run = cli("--config-dir", "myconf", "+experiment=table5", "optimizer=mine", "-m", "seed=range(1)",
+              "hydra.sweep.dir=mine", env=env)
+    assert run.returncode == 0, run.stderr
+    assert "--against default/table5" in run.stdout + run.stderr  # the sweep names the comparison
+    report = cli("mine", "--against", "default/table5", module="harness.report", env=env)
+    assert report.returncode == 0, report.stderr
+    assert "joined archive part default/table5: 5 run(s) of 5 arm(s) at the 1 seed(s)" in report.stderr
+    summary = pd.read_csv(cli.cwd / "mine" / "summary.csv")
+    assert set(summary["optimizer"]) == {"mine", "ncmogwo", "mopso", "moaoa", "sqp", "nsga2"}
+    assert set(summary.loc[summary["metric"] == "pos_rmse", "n"]) == {1}
