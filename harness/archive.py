@@ -1,5 +1,6 @@
-"""``python -m harness.archive add DIR | list | verify PART``: the command of the archive of published runs
-(:mod:`harness.results.archive`, docs/archive.md), and ``verify``, which reruns archived runs and compares them.
+"""``python -m harness.archive add DIR | list | verify PART | rehash``: the command of the archive of published runs
+(:mod:`harness.results.archive`, docs/archive.md), ``verify``, which reruns archived runs and compares them, and
+``rehash``, which gives archived runs the config hashes their jobs record now.
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from pathlib import Path
 
 from harness.results.archive import (
     ARCHIVE_DIR, ArchiveError, add, arm_id, arm_label, default_archive, find_part, finite, holdings, part_dirs,
-    read_part, read_part_file, seed_text, size_bytes,
+    read_part, read_part_file, rehash, seed_text, size_bytes,
 )
 from harness.results.records import config_hash
 
@@ -98,7 +99,8 @@ def verify(part_dir: Path, seeds: int = 1, arms: list[str] | None = None, rtol: 
 
 # --------------------------------------------------------------------------------------------- command line
 def main(argv: list[str] | None = None) -> int:
-    """``python -m harness.archive add DIR [--part NAME]`` | ``list`` (both with ``--archive DIR``)."""
+    """``python -m harness.archive add DIR [--part NAME]`` | ``list`` | ``verify PART`` | ``rehash [PART ...]``
+    (each with ``--archive DIR``)."""
     import argparse
     import sys
 
@@ -115,9 +117,18 @@ def main(argv: list[str] | None = None) -> int:
     checking.add_argument("--optimizers", nargs="+", help="only the arms of these optimizers")
     checking.add_argument("--rtol", type=float, default=0.05,
                           help="a rerun within this relative gap on every metric is 'close' (default 0.05)")
+    renaming = commands.add_parser("rehash", help="give archived runs the config hash their jobs record now "
+                                                  "(an int given for a float parameter: recorded as the float)")
+    renaming.add_argument("parts", nargs="*", help="parts, as list prints them (default: every part)")
     args = parser.parse_args(argv)
     archive = Path(args.archive or default_archive())
     try:
+        if args.command == "rehash":
+            for part_dir in [find_part(name, archive) for name in args.parts] or part_dirs(archive):
+                moved = rehash(part_dir)
+                print(f"{read_part_file(part_dir)['name']}: " +
+                      (f"{moved} run(s) under the config hash their jobs record now" if moved else "up to date"))
+            return 0
         if args.command == "add":
             if not args.source.exists():
                 raise ArchiveError(f"{args.source}: no such folder")

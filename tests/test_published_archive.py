@@ -17,6 +17,7 @@ import pytest
 from harness import archive as command
 from harness.results import archive as store
 from harness.results.records import read_records, run_table
+from harness.results.resultset import against, load
 from tests.conftest import checkout_env, run_cli
 
 SHORT = ("problem.duration=2", "problem.front_every=10")
@@ -109,6 +110,61 @@ def test_a_contradicting_run_is_refused_by_name_and_nothing_is_written(archived,
     assert sorted(p.name for p in (archived / "default" / "table5").iterdir()) == before
 
 
+def _as_int_then(record):
+    """A record as jobs wrote it before an int given for a float parameter was recorded as the float."""
+    record["config"]["problem"]["duration"] = int(record["config"]["problem"]["duration"])
+    record["config_hash"] = store.config_hash(record["config"])
+
+
+def test_a_part_archived_with_ints_for_floats_is_rehashed_and_reads_as_the_jobs_record_now(sweep, tmp_path,
+                                                                                         monkeypatch, capsys):
+    then = _records_dir(sweep, tmp_path)
+    for path in then.glob("*/record.json"):
+        _edit(path, _as_int_then)
+    archive = tmp_path / "archive"
+    with monkeypatch.context() as patched:  # an archive made before: add kept the records' config as they were
+        patched.setattr(store, "_typed", lambda record: record)
+        assert command.main(["--archive", str(archive), "add", str(then)]) == 0
+    part = archive / "default" / "table5"
+    old = {(r["seed"], r["optimizer"]): r for r in store.read_part(part)}
+    assert {type(r["config"]["problem"]["duration"]) for r in old.values()} == {int}
+    traces = {key: run_table(record, "trace") for key, record in old.items()}
+    batches = sorted(p.name for p in part.glob("*.parquet"))
+    capsys.readouterr()
+    assert command.main(["--archive", str(archive), "rehash"]) == 0
+    assert capsys.readouterr().out == "default/table5: 4 run(s) under the config hash their jobs record now\n"
+    assert sorted(p.name for p in part.glob("*.parquet")) == batches  # the batches are not rewritten
+    now = {(r["seed"], r["optimizer"]): r for r in store.read_part(part)}
+    folder = {(r["seed"], r["optimizer"]): r for r in read_records(sweep / "sweep")}
+    for key, record in now.items():
+        assert record["config"] == folder[key]["config"] and record["config_hash"] == folder[key]["config_hash"]
+        assert record["metrics"] == old[key]["metrics"]
+        assert run_table(record, "trace").equals(traces[key])
+    assert command.main(["--archive", str(archive), "rehash"]) == 0
+    assert capsys.readouterr().out == "default/table5: up to date\n"
+    for folder_ in (sweep / "sweep", then):  # runs written either way are the runs archived
+        assert command.main(["--archive", str(archive), "add", str(folder_)]) == 0
+        assert "added 0 run(s), 4 already there" in capsys.readouterr().out
+    joined = against(load(then), "default/table5", archive)  # the runs of the folder, not again the archived ones
+    assert len(joined.records) == 4 and "joined archive part default/table5: 0 run(s)" in joined.notes[-1]
+    assert command.main(["--archive", str(archive), "add", str(_more_seeds(sweep, tmp_path))]) == 0
+    assert len(store.read_part(part)) == 5 and store.read_part_file(part)["batches"][-1]["id"] == "0001"
+
+
+def _more_seeds(sweep, tmp_path):
+    """One run of the sweep's under another seed, in a folder of its own."""
+    more = tmp_path / "more"
+    source = next((sweep / "sweep").glob("*optimizer=mopso,*seed=1"))
+    shutil.copytree(source, more / source.name)
+    _edit(more / source.name / "record.json", _as_seed_7)
+    return more
+
+
+def _as_seed_7(record):
+    record.update(seed=7, config={**record["config"], "seed": 7},
+                  config_hash=store.config_hash({**record["config"], "seed": 7}))
+
+
 @pytest.mark.parametrize("change, named", [
     (lambda r: r["config"]["problem"].update(r_safe=60.0), "problem.r_safe = 60.0"),
     (lambda r: r["declarations"].update(version="2"), "problem version 2"),
@@ -117,8 +173,7 @@ def test_a_run_of_another_problem_is_refused_from_the_part(archived, sweep, tmp_
     copy = _records_dir(sweep, tmp_path)
     target = next(copy.glob("*optimizer=mopso,*seed=1/record.json"))
     _edit(target, change)
-    _edit(target, lambda r: r.update(seed=7, config_hash=store.config_hash({**r["config"], "seed": 7}),
-                                     config={**r["config"], "seed": 7}))
+    _edit(target, _as_seed_7)
     for other in copy.glob("*/record.json"):
         if other != target:
             other.unlink()

@@ -106,6 +106,24 @@ def test_config_hash_ignores_key_order():
     assert config_hash({"a": 1}) != config_hash({"a": 2})
 
 
+def test_an_int_given_for_a_float_parameter_is_one_job_with_the_float():
+    from harness.config import compose
+    from harness.running.runner import job_config
+
+    given_int, given_float = (job_config(compose([f"problem.theta0={v}", "optimizer.pop_size=20"]))
+                              for v in ("15", "15.0"))
+    assert given_int == given_float and config_hash(given_int) == config_hash(given_float)
+    assert type(given_int["problem"]["theta0"]) is float and type(given_int["optimizer"]["pop_size"]) is int
+    assert type(given_int["problem"]["horizon"]) is int  # an int parameter stays an int
+
+
+def test_a_node_whose_target_cannot_be_imported_is_left_for_the_validation_to_name():
+    from harness.config.schema import typed_values
+
+    node = {"_target_": "nowhere.Nothing", "theta0": 15}
+    assert typed_values(node) is node
+
+
 def test_cells_write_counts_as_integers_and_others_with_three_significant_digits():
     from harness.report.cells import centre_spread, number
 

@@ -163,6 +163,34 @@ def schema_for(target: str) -> type:
     return schema
 
 
+def typed_values(node: dict) -> dict:
+    """A ``_target_`` node (a plain dict) with every int given for a ``float`` parameter (or a ``float | None``,
+    or the items of a ``list[float]``) as that float: ``theta0=15`` and ``theta0=15.0`` are one job, so their
+    records carry one config and one config hash. Nothing else is changed: a value of the wrong kind is left for
+    :func:`validate_node` to name, and a node whose target cannot be imported is returned as it is."""
+    try:
+        schema = schema_for(node["_target_"])
+    except Exception:  # noqa: BLE001 - the validation says why the target cannot be built
+        return node
+    kinds = {f.name: f.type for f in dataclasses.fields(schema)}
+    return {key: _as_float(value) if kinds.get(key) in _FLOAT_KINDS else value for key, value in node.items()}
+
+
+_FLOAT_KINDS = (float, Optional[float], list[float])
+
+
+def typed_config(config: dict) -> dict:
+    """A job's config with :func:`typed_values` applied to each of its ``_target_`` nodes (a new dict)."""
+    return {key: typed_values(node) if isinstance(node, dict) and "_target_" in node else node
+            for key, node in config.items()}
+
+
+def _as_float(value: Any) -> Any:
+    if isinstance(value, list):
+        return [_as_float(item) for item in value]
+    return float(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+
 def _non_finite(value: Any, key: str = "") -> tuple[str, float] | None:
     """The first ``(key, value)`` under ``value`` that is a non-finite float (``nan``, ``inf``), if any."""
     if isinstance(value, float) and not math.isfinite(value):

@@ -276,6 +276,7 @@ def _batch_tables(part_dir: str, stamp: float, table: str):
     import pyarrow.parquet as pq
 
     info = read_part_file(Path(part_dir))
+    renamed = info.get("renamed") or {}
     frames = {}
     for batch in info["batches"]:
         path = Path(part_dir) / f"{batch['id']}.{table}.parquet"
@@ -288,7 +289,8 @@ def _batch_tables(part_dir: str, stamp: float, table: str):
             elif str(data[column].dtype) == "category":
                 data[column] = data[column].astype(object)
         for (hash_, seed), rows in data.groupby(["config_hash", "seed"], sort=False, observed=True):
-            frames[(str(hash_), int(seed))] = rows.drop(columns=["config_hash", "seed"]).reset_index(drop=True)
+            key = (renamed.get(str(hash_), str(hash_)), int(seed))
+            frames[key] = rows.drop(columns=["config_hash", "seed"]).reset_index(drop=True)
     return frames
 
 
@@ -312,10 +314,12 @@ def _read_part(part_dir: str, stamp: float) -> tuple[dict, ...]:
     import pyarrow.parquet as pq
 
     info = read_part_file(Path(part_dir))
+    renamed = info.get("renamed") or {}
     records, runs_by_key = [], {}
     for batch in info["batches"]:
         runs = pq.read_table(Path(part_dir) / f"{batch['id']}.runs.parquet").to_pylist()
         for row in runs:
+            row["arm"], row["config_hash"] = (renamed.get(row[k], row[k]) for k in ("arm", "config_hash"))
             arm = info["arms"][row["arm"]]
             metrics = {k[2:]: finite(v) for k, v in row.items() if k.startswith("m.") and not _absent(v, k, arm)}
             timings = {k[2:]: finite(v) for k, v in row.items() if k.startswith("t.") and not _absent(v, k, arm)}
@@ -383,6 +387,7 @@ def add(source: Path, archive: Path | None = None, part: str | None = None) -> l
 
 def _plan(archive: Path, name: str, records: list[dict]) -> dict:
     """What adding ``records`` to part ``name`` writes, checked against what the part holds."""
+    records = [_typed(record) for record in records]
     settings = _settings(records)
     print_ = fingerprint(records, settings)
     part_dir = archive / name
@@ -414,11 +419,21 @@ def _plan(archive: Path, name: str, records: list[dict]) -> dict:
                 for table, runs in missing.items():
                     lacking.setdefault(table, []).extend(runs)
             continue
-        if config_hash(record["config"]) != record["config_hash"]:
-            raise ArchiveError(f"{record.get('path')}: its config does not hash to its config_hash")
         new.append(record)
     return {"name": name, "dir": part_dir, "info": info, "fingerprint": print_, "new": new,
             "supplements": supplements, "lacking": lacking, "held": len(seen) - len(new), "settings": settings}
+
+
+def _typed(record: dict) -> dict:
+    """``record`` with its config as jobs record it now (:func:`harness.config.schema.typed_config`: ``theta0=15``
+    as ``15.0``) and its config hash to match; :class:`ArchiveError` when its config does not hash to its hash."""
+    from harness.config.schema import typed_config
+
+    if config_hash(record["config"]) != record["config_hash"]:
+        raise ArchiveError(f"{record.get('path')}: its config does not hash to its config_hash")
+    config = typed_config(record["config"])
+    hash_ = config_hash(config)
+    return record if hash_ == record["config_hash"] else {**record, "config": config, "config_hash": hash_}
 
 
 def _tables_lacking(part_dir: Path, records: list[dict]) -> dict[str, list[dict]]:
@@ -491,6 +506,51 @@ def _settings(records: list[dict]) -> dict:
             if found:
                 return found
     return {}
+
+
+# --------------------------------------------------------------------------------------------- rehash
+def rehash(part_dir: Path) -> int:
+    """Give a part's runs the config, and so the config hash, that a job of the same overrides records now, where
+    they differ (runs archived before an int given for a float parameter was recorded as that float:
+    ``theta0=15`` as ``15.0``); returns how many runs were renamed. The batches are not rewritten (they stay
+    append-only): ``part.json`` maps the hashes they were written with to the new ones (``renamed``, for runs and
+    arms alike) and holds the arms' new configs. Idempotent; :class:`ArchiveError` when two archived runs would
+    become one."""
+    import pyarrow.parquet as pq
+
+    from harness.config.schema import typed_config, typed_values
+
+    part_dir = Path(part_dir)
+    with _locked(part_dir.parent.parent):
+        info = read_part_file(part_dir)
+        was = info.get("renamed") or {}
+        renamed = dict(was)
+        arms, moved = {}, {}
+        for arm_key, arm in info["arms"].items():
+            config = typed_config(arm["config"])
+            moved[arm_key] = config_hash(config)
+            arms[moved[arm_key]] = {**arm, "config": config}
+        if all(old == new for old, new in moved.items()):
+            return 0
+        count, seen = 0, {}
+        for batch in info["batches"]:
+            for row in pq.read_table(part_dir / f"{batch['id']}.runs.parquet",
+                                     columns=["arm", "config_hash", "seed"]).to_pylist():
+                arm_key = was.get(row["arm"], row["arm"])
+                new_hash = config_hash({**arms[moved[arm_key]]["config"], "seed": row["seed"]})
+                if not batch.get("supplements"):
+                    if seen.setdefault((new_hash, row["seed"]), row["config_hash"]) != row["config_hash"]:
+                        raise ArchiveError(f"{info['name']}: runs {seen[(new_hash, row['seed'])]} and "
+                                           f"{row['config_hash']} of seed {row['seed']} would become one run")
+                    count += new_hash != was.get(row["config_hash"], row["config_hash"])
+                if moved[arm_key] != row["arm"]:
+                    renamed[row["arm"]] = moved[arm_key]
+                if new_hash != row["config_hash"]:
+                    renamed[row["config_hash"]] = new_hash
+        fingerprint_ = {**info["fingerprint"], "config": typed_values(info["fingerprint"]["config"])}
+        info.update(arms=arms, fingerprint=fingerprint_, renamed=renamed)
+        atomic_write_text(part_dir / PART_FILE, json.dumps(info, indent=1, sort_keys=False) + "\n")
+    return count
 
 
 # --------------------------------------------------------------------------------------------- list

@@ -106,8 +106,13 @@ def against(results: Results, part: str, archive: Path | None = None, all_seeds:
     if difference:
         raise ArchiveError(f"cannot compare with archive part {info['name']}: {difference}")
     seeds = {r["seed"] for r in ok}
-    own = {(r["config_hash"], r["seed"]) for r in ok}
-    archived = [r for r in read_part(path) if (all_seeds or r["seed"] in seeds) and (r["config_hash"], r["seed"]) not in own]
+    # the runs of DIR by seed, their configs compared by value, not hash: a record written before an int given for
+    # a float parameter was recorded as the float (harness.config.schema.typed_values) is the same run
+    own: dict[int, list[dict]] = {}
+    for record in ok:
+        own.setdefault(record["seed"], []).append(record["config"])
+    archived = [r for r in read_part(path)
+                if (all_seeds or r["seed"] in seeds) and r["config"] not in own.get(r["seed"], [])]
     arms = len({arm_label(r, info["fingerprint"]["varied"]) for r in archived})
     shown = "every archived seed" if all_seeds else f"the {len(seeds)} seed(s) of {results.path}"
     note = f"joined archive part {info['name']}: {len(archived)} run(s) of {arms} arm(s) at {shown}"

@@ -27,7 +27,7 @@ from harness.running.numerics import kernels, one_thread
 from harness.results.records import (
     OMITTED_AT_DEFAULT, atomic_write_csv, config_hash, headline_names, read_record, versions, write_record,
 )
-from harness.config.schema import run_only_keys, validate_node, validate_top
+from harness.config.schema import run_only_keys, typed_config, validate_node, validate_top
 
 
 @dataclass
@@ -41,8 +41,9 @@ class JobSpec:
 
 
 def job_config(cfg: DictConfig) -> dict:
-    """The resolved config that defines a job's result (no Hydra node, no run-only switches)."""
-    config = OmegaConf.to_container(cfg, resolve=True)
+    """The resolved config that defines a job's result (no Hydra node, no run-only switches; a plugin's int
+    given for a float parameter as that float, :func:`harness.config.schema.typed_values`)."""
+    config = typed_config(OmegaConf.to_container(cfg, resolve=True))
     config.pop("hydra", None)
     for key in run_only_keys():
         config.pop(key, None)
