@@ -133,10 +133,12 @@ def test_a_problem_that_declares_no_metrics_shows_its_own_in_the_default_tables(
     assert {"spread", "miss"} <= set(summary["metric"])
 
 
-def test_a_plugin_from_its_own_folder_is_reported_against_every_archived_arm_of_table5(cli):
+def test_a_plugin_from_its_own_folder_is_reported_against_every_archived_arm_of_table5(cli, capsys):
     """The use the archive is for: only the new arm runs (full length: a changed problem value is refused), and
-    the report pairs it seed by seed with the five arms of the committed archive. About 12 s on 2 cores, kept in
-    the default suite all the same: it is the one check that the committed archive serves its main use."""
+    the report pairs it seed by seed with the five arms of the committed archive. About 11 s on 2 cores, over the
+    slow mark's 10 s, and in the default suite all the same: it is what the committed archive is for."""
+    from harness.report import __main__ as report_command
+
     conf = cli.cwd / "myconf" / "optimizer"
     conf.mkdir(parents=True)
     shutil.copy(EXAMPLE / "my_optimizers" / "conf" / "optimizer" / "mutation_search.yaml", conf / "mine.yaml")
@@ -145,9 +147,9 @@ def test_a_plugin_from_its_own_folder_is_reported_against_every_archived_arm_of_
               "hydra.sweep.dir=mine", env=env)
     assert run.returncode == 0, run.stderr
     assert "--against default/table5" in run.stdout + run.stderr  # the sweep names the comparison
-    report = cli("mine", "--against", "default/table5", module="harness.report", env=env)
-    assert report.returncode == 0, report.stderr
-    assert "joined archive part default/table5: 5 run(s) of 5 arm(s) at the 1 seed(s)" in report.stderr
+    capsys.readouterr()
+    assert report_command.main([str(cli.cwd / "mine"), "--against", "default/table5"]) == 0
+    assert "joined archive part default/table5: 5 run(s) of 5 arm(s) at the 1 seed(s)" in capsys.readouterr().err
     summary = pd.read_csv(cli.cwd / "mine" / "summary.csv")
     assert set(summary["optimizer"]) == {"mine", "ncmogwo", "mopso", "moaoa", "sqp", "nsga2"}
     assert set(summary.loc[summary["metric"] == "pos_rmse", "n"]) == {1}
