@@ -135,8 +135,7 @@ def test_a_problem_that_declares_no_metrics_shows_its_own_in_the_default_tables(
 
 def test_a_plugin_from_its_own_folder_is_reported_against_every_archived_arm_of_table5(cli, capsys):
     """The use the archive is for: only the new arm runs (full length: a changed problem value is refused), and
-    the report pairs it seed by seed with the five arms of the committed archive. About 11 s on 2 cores, over the
-    slow mark's 10 s, and in the default suite all the same: it is what the committed archive is for."""
+    the report pairs it seed by seed with the five arms of the committed archive (9 s on 2 cores)."""
     from harness.report import __main__ as report_command
 
     conf = cli.cwd / "myconf" / "optimizer"

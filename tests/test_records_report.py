@@ -149,6 +149,13 @@ def test_a_single_arm_report_has_no_pandas_warnings_and_a_caption_true_to_the_ta
     assert text.splitlines()[-1] == "Mean (standard deviation) over runs."
 
 
+def test_the_terminal_table_names_a_float_arm_as_the_latex_table_does(tmp_path):
+    for seed in range(4):  # theta0 = 15.0 and 30.0, as `theta0=15` and `theta0=30` on the command line record them
+        write_record(tmp_path / f"job{seed}", _record("a", seed // 2, 1.0 + seed, 0.5, theta0=15.0 * (1 + seed % 2)))
+    summary = report.build_summary(read_records(tmp_path), by=["problem.theta0"], metrics=["igd"])
+    assert [line.split()[0] for line in report.to_text(summary).splitlines()[1:3]] == ["15", "30"]
+
+
 def test_default_tables_show_the_headline_metrics_and_all_shows_every_one(results):
     records = read_records(results)
     default = set(report.build_summary(records)["metric"])

@@ -9,6 +9,7 @@ import pandas as pd
 from harness.report.cells import CELL_STATISTICS, metric_cells
 from harness.report.compare import test_description
 from harness.report.reference import has_reference
+from harness.results.arms import value_text
 
 SENSE = {"min": "lower is better", "max": "higher is better"}
 
@@ -62,9 +63,9 @@ def to_text(summary: pd.DataFrame, stat: str = "mean") -> str:
     units = summary.attrs.get("units", {})
     metrics = list(dict.fromkeys(summary["metric"]))
     arms = summary.drop_duplicates(subset=by)[by].reset_index(drop=True)
-    fixed = [key for key in by[:-1] if arms[key].astype(str).nunique() == 1]
+    fixed = [key for key in by[:-1] if arms[key].map(value_text).nunique() == 1]
     shown = [key for key in by if key not in fixed]
-    columns: dict[str, list[str]] = {key.rsplit(".", 1)[-1]: [str(v) for v in arms[key]] for key in shown}
+    columns: dict[str, list[str]] = {key.rsplit(".", 1)[-1]: [value_text(v) for v in arms[key]] for key in shown}
     first = summary[summary["metric"] == metrics[0]] if metrics else summary.iloc[:0]
     columns["runs"] = [str(int(n)) for n in first["n"]]
     for metric in metrics:
@@ -72,6 +73,6 @@ def to_text(summary: pd.DataFrame, stat: str = "mean") -> str:
         columns[_heading(metric, units.get(metric, ""), directions.get(metric))] = [
             f"{text} {mark}".rstrip() for text, mark in zip(texts, marks)
         ]
-    title = ", ".join(f"{key}={arms[key].iloc[0]}" for key in fixed)
+    title = ", ".join(f"{key}={value_text(arms[key].iloc[0])}" for key in fixed)
     table = pd.DataFrame(columns).to_string(index=False)
     return "\n".join(filter(None, [title, table, legend(summary, stat)]))

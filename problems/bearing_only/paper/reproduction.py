@@ -17,6 +17,7 @@ import pandas as pd
 from harness import report
 from harness.config import compose
 from harness.report.cells import MISSING, centre_spread, reference_cell
+from harness.results.arms import value_text
 from problems.bearing_only.paper.claims import RULE, Claim, experiment_claims
 from problems.bearing_only.paper.discussion import discussion_section
 from problems.bearing_only.paper.earlier import changes_section, load
@@ -76,7 +77,7 @@ def markdown_table(summary: pd.DataFrame, key: str, metrics: list[str]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for arm, rows in summary.groupby(key, sort=False):
         rows = rows.set_index("metric")
-        cells = [str(arm)]
+        cells = [value_text(arm)]
         for m in metrics:
             cells.append(_arm_cell(rows, m, "mean"))
             if m in mc:
@@ -103,12 +104,12 @@ def experiment_section(name: str, runs: StudyRuns, readings: list[str]) -> tuple
         try:
             summary = report.build_summary(records, by, metrics, control=control, reference=settings.get("reference"))
         except report.ReportError as err:  # a sweep still running: its control arm not reached yet
-            held = ", ".join(f"{arm}: {n}" for arm, n in ok.groupby(by[-1], sort=False).size().items())
+            held = ", ".join(f"{value_text(arm)}: {n}" for arm, n in ok.groupby(by[-1], sort=False).size().items())
             lines += [f"Not reported yet ({err}); runs so far (ok, per arm): {held}.", ""]
             continue
         (out / reading / name).mkdir(parents=True, exist_ok=True)
         report.write_tables(summary, out / reading / name)
-        arms = ", ".join(f"{arm}: {n}" for arm, n in ok.groupby(by[-1], sort=False).size().items())
+        arms = ", ".join(f"{value_text(arm)}: {n}" for arm, n in ok.groupby(by[-1], sort=False).size().items())
         failed = sum(r["status"] != "ok" for r in records)
         lines += [f"Runs (ok, per arm): {arms}" + (f"; {failed} failed" if failed else "") + ".", ""]
         lines += [markdown_table(summary, by[-1], metrics), ""]
