@@ -142,8 +142,8 @@ def test_a_part_archived_with_ints_for_floats_is_rehashed_and_reads_as_the_jobs_
         assert run_table(record, "trace").equals(traces[key])
     assert command.main(["--archive", str(archive), "rehash"]) == 0
     assert capsys.readouterr().out == "default/table5: up to date\n"
-    for folder_ in (sweep / "sweep", then):  # runs written either way are the runs archived
-        assert command.main(["--archive", str(archive), "add", str(folder_)]) == 0
+    for source in (sweep / "sweep", then):  # runs written either way are the runs archived
+        assert command.main(["--archive", str(archive), "add", str(source)]) == 0
         assert "added 0 run(s), 4 already there" in capsys.readouterr().out
     joined = against(load(then), "default/table5", archive)  # the runs of the folder, not again the archived ones
     assert len(joined.records) == 4 and "joined archive part default/table5: 0 run(s)" in joined.notes[-1]

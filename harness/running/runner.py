@@ -42,7 +42,7 @@ class JobSpec:
 
 def job_config(cfg: DictConfig) -> dict:
     """The resolved config that defines a job's result (no Hydra node, no run-only switches; a plugin's int
-    given for a float parameter as that float, :func:`harness.config.schema.typed_values`)."""
+    given for a float parameter as that float, :func:`harness.config.schema.typed_config`)."""
     config = typed_config(OmegaConf.to_container(cfg, resolve=True))
     config.pop("hydra", None)
     for key in run_only_keys():
