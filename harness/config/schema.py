@@ -169,14 +169,18 @@ def typed_values(node: dict) -> dict:
     records carry one config and one config hash. Nothing else is changed: a value of the wrong kind is left for
     :func:`validate_node` to name, and a node whose target cannot be imported is returned as it is."""
     try:
-        schema = schema_for(node["_target_"])
+        floats = _float_parameters(node["_target_"])
     except Exception:  # noqa: BLE001 - the validation says why the target cannot be built
         return node
-    kinds = {f.name: f.type for f in dataclasses.fields(schema)}
-    return {key: _as_float(value) if kinds.get(key) in _FLOAT_KINDS else value for key, value in node.items()}
+    return {key: _as_float(value) if key in floats else value for key, value in node.items()}
 
 
-_FLOAT_KINDS = (float, Optional[float], list[float])
+@functools.lru_cache(maxsize=None)
+def _float_parameters(target: str) -> frozenset[str]:
+    """The parameters of ``target`` annotated ``float``, ``float | None`` or ``list[float]`` (once per target:
+    every job's config is typed, twice when it resumes)."""
+    kinds = (float, Optional[float], list[float])
+    return frozenset(f.name for f in dataclasses.fields(schema_for(target)) if f.type in kinds)
 
 
 def typed_config(config: dict) -> dict:

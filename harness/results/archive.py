@@ -413,11 +413,11 @@ def _plan(archive: Path, name: str, records: list[dict]) -> dict:
             if contradiction:
                 raise ArchiveError(f"{name}: {record['optimizer']} seed {record['seed']} (config {record['config_hash']}, "
                                    f"{record.get('path')}) contradicts the archived run: {contradiction}")
-            missing = _tables_lacking(part_dir, [record])
+            missing = _tables_lacking(part_dir, record)
             if set(record.get("metrics") or {}) - set(held[key]["metrics"]) or missing:
                 supplements.append(record)  # the same run with metrics or tables measured since (the anytime quality)
-                for table, runs in missing.items():
-                    lacking.setdefault(table, []).extend(runs)
+                for table in missing:
+                    lacking.setdefault(table, []).append(record)
             continue
         new.append(record)
     return {"name": name, "dir": part_dir, "info": info, "fingerprint": print_, "new": new,
@@ -436,18 +436,13 @@ def _typed(record: dict) -> dict:
     return record if hash_ == record["config_hash"] else {**record, "config": config, "config_hash": hash_}
 
 
-def _tables_lacking(part_dir: Path, records: list[dict]) -> dict[str, list[dict]]:
-    """Per table that any of ``records`` has, those of them whose archived run in ``part_dir`` has none (runs
-    archived before the table existed)."""
+def _tables_lacking(part_dir: Path, record: dict) -> list[str]:
+    """The tables ``record`` has that its archived run in ``part_dir`` has not (archived before they existed)."""
     from harness.results.records import run_table
 
-    lacking: dict[str, list[dict]] = {}
-    for record in records:
-        for table in archive_spec(record):
-            if part_table(part_dir, record["config_hash"], record["seed"], table) is None \
-                    and run_table(record, table) is not None:
-                lacking.setdefault(table, []).append(record)
-    return lacking
+    return [table for table in archive_spec(record)
+            if part_table(part_dir, record["config_hash"], record["seed"], table) is None
+            and run_table(record, table) is not None]
 
 
 def _write(archive: Path, plan: dict) -> None:
